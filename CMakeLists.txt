@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.25)
+# C is required: PCL's io pulls VTK, whose MPI dependency needs MPI::MPI_C.
+project(semexp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # OctoMap templates are ~7x slower in Debug; tests run in Release too.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SEMEXP_WERROR "Treat warnings in our own code as errors (CI)" OFF)
+option(SEMEXP_BUILD_TESTS "Build the test suite" ON)
+
+include(cmake/Dependencies.cmake)
+include(cmake/Warnings.cmake)
+
+add_subdirectory(pipeline)
+add_subdirectory(stages)
+if(SEMEXP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,60 @@
+# semexp — top-level entry points. `make paper` and `make test` are the two a new user needs.
+BUILD     ?= build
+BUILD_TYPE ?= Release
+JOBS      ?= 2
+WERROR    ?= 0
+BIN       := $(BUILD)/bin
+
+# Every Debian package the project needs (build, tests, figures). Keep in sync with README.
+DEPS := build-essential cmake pkg-config \
+        libeigen3-dev libopencv-dev libsqlite3-dev sqlite3 libssl-dev \
+        liboctomap-dev octomap-tools libpcl-dev pcl-tools libosmesa6-dev \
+        libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
+        libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+
+.PHONY: all deps configure build test paper demo clean format tidy
+
+all: build
+
+deps:
+	@missing=$$(for p in $(DEPS); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed$$' || echo $$p; \
+	done); \
+	if [ -z "$$missing" ]; then exit 0; fi; \
+	echo "semexp: missing Debian packages:" $$missing; \
+	if [ "$$(id -u)" != 0 ]; then \
+	  echo "semexp: run as root: apt-get install -y --no-install-recommends" $$missing; exit 1; \
+	fi; \
+	export DEBIAN_FRONTEND=noninteractive; \
+	apt-get install -y -q --no-install-recommends $$missing \
+	  || { apt-get update -q && apt-get install -y -q --no-install-recommends $$missing; }
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
+	  -DSEMEXP_WERROR=$(if $(filter 1,$(WERROR)),ON,OFF)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# Until the paper experiment lands (issue 5), `make paper` runs the demo: a short simulated flight
+# through the paper's house.
+paper: demo
+
+DEMO_RUN ?= runs/demo
+demo: build
+	@rm -rf $(DEMO_RUN)
+	$(BIN)/semexp-simulate --world data/worlds/paper_house.json \
+	  --trajectory data/trajectories/paper_house_demo.txt --run $(DEMO_RUN)
+	@echo "semexp: demo flight written to $(DEMO_RUN)/flight (records in $(DEMO_RUN)/run.db)"
+
+format:
+	clang-format -i $$(git ls-files '*.h' '*.cc')
+
+tidy: build
+	clang-tidy -p $(BUILD) $$(git ls-files 'pipeline/*.cc' 'stages/*.cc')
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,21 @@
+# Every dependency is a Debian package installed by `make deps` (see Makefile).
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(SQLite3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(Threads REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Mark imported include directories SYSTEM so their warnings never reach our -Werror build.
+foreach(tgt Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::OSMESA)
+  if(TARGET ${tgt})
+    get_target_property(_inc ${tgt} INTERFACE_INCLUDE_DIRECTORIES)
+    if(_inc)
+      set_target_properties(${tgt} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
+    endif()
+  endif()
+endforeach()
