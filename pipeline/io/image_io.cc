@@ -1,0 +1,100 @@
+#include "pipeline/io/image_io.h"
+
+#include <cstring>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "pipeline/core/error.h"
+
+namespace semexp::io {
+namespace {
+
+const char* DepthName(int depth) {
+  switch (depth) {
+    case CV_8U: return "8-bit";
+    case CV_16U: return "16-bit";
+    default: return "non-integer";
+  }
+}
+
+cv::Mat ReadChecked(const fs::path& path, int want_depth, int want_channels) {
+  if (!fs::exists(path)) throw Error(path.string(), "", "file not found");
+  const cv::Mat mat = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  if (mat.empty()) throw Error(path.string(), "", "not a readable PNG (truncated or corrupt)");
+  if (mat.depth() != want_depth) {
+    throw Error(path.string(), "bit depth",
+                std::string("expected a ") + DepthName(want_depth) + " PNG, got " +
+                    DepthName(mat.depth()));
+  }
+  if (mat.channels() != want_channels) {
+    throw Error(path.string(), "channels",
+                "expected " + std::to_string(want_channels) + " channel(s), got " +
+                    std::to_string(mat.channels()));
+  }
+  return mat;
+}
+
+template <typename T>
+Image<T> FromMat(const cv::Mat& mat) {
+  Image<T> image(mat.cols, mat.rows, mat.channels());
+  for (int y = 0; y < mat.rows; ++y) {
+    std::memcpy(&image.at(0, y), mat.ptr(y), sizeof(T) * mat.cols * mat.channels());
+  }
+  return image;
+}
+
+void WriteMat(const fs::path& path, const cv::Mat& mat) {
+  // Fixed compression level: identical pixels give identical files.
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 3};
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path.string(), mat, params);
+  } catch (const cv::Exception& e) {
+    throw Error(path.string(), "", std::string("PNG write failed: ") + e.what());
+  }
+  if (!ok) throw Error(path.string(), "", "PNG write failed (disk full or not writable?)");
+}
+
+}  // namespace
+
+ImageU8 ReadPngRgb(const fs::path& path) {
+  if (!fs::exists(path)) throw Error(path.string(), "", "file not found");
+  cv::Mat mat = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  if (mat.empty()) throw Error(path.string(), "", "not a readable PNG (truncated or corrupt)");
+  if (mat.depth() != CV_8U) throw Error(path.string(), "bit depth", "expected an 8-bit colour PNG");
+  if (mat.channels() == 4) cv::cvtColor(mat, mat, cv::COLOR_BGRA2RGB);
+  else if (mat.channels() == 3) cv::cvtColor(mat, mat, cv::COLOR_BGR2RGB);
+  else if (mat.channels() == 1) cv::cvtColor(mat, mat, cv::COLOR_GRAY2RGB);
+  return FromMat<uint8_t>(mat);
+}
+
+ImageU8 ReadPngGray8(const fs::path& path) { return FromMat<uint8_t>(ReadChecked(path, CV_8U, 1)); }
+
+ImageU16 ReadPngGray16(const fs::path& path) {
+  return FromMat<uint16_t>(ReadChecked(path, CV_16U, 1));
+}
+
+void WritePng(const fs::path& path, const ImageU8& image) {
+  if (image.channels != 1 && image.channels != 3) {
+    throw Error(path.string(), "channels", "can only write 1 or 3 channel 8-bit PNGs");
+  }
+  cv::Mat mat(image.height, image.width, CV_8UC(image.channels),
+              const_cast<uint8_t*>(image.data.data()));
+  if (image.channels == 3) {
+    cv::Mat bgr;
+    cv::cvtColor(mat, bgr, cv::COLOR_RGB2BGR);
+    WriteMat(path, bgr);
+  } else {
+    WriteMat(path, mat);
+  }
+}
+
+void WritePng(const fs::path& path, const ImageU16& image) {
+  if (image.channels != 1) throw Error(path.string(), "channels", "16-bit PNGs are single-channel");
+  const cv::Mat mat(image.height, image.width, CV_16UC1, const_cast<uint16_t*>(image.data.data()));
+  WriteMat(path, mat);
+}
+
+}  // namespace semexp::io
