@@ -1,0 +1,196 @@
+#include "pipeline/world/world.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "pipeline/core/error.h"
+#include "pipeline/world/obj.h"
+
+namespace semexp::world {
+namespace {
+
+using nlohmann::json;
+constexpr const char* kFormat = "semexp-world/1";
+
+// Field access that names the JSON path of whatever is missing or wrong.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  const json& Field(const json& node, const std::string& path, const char* key) const {
+    Require(node.is_object(), file_, path, "expected an object");
+    const auto it = node.find(key);
+    Require(it != node.end(), file_, Join(path, key), "missing field");
+    return *it;
+  }
+  std::string String(const json& node, const std::string& path, const char* key) const {
+    const json& v = Field(node, path, key);
+    Require(v.is_string(), file_, Join(path, key), "expected a string");
+    return v.get<std::string>();
+  }
+  double Number(const json& v, const std::string& path) const {
+    Require(v.is_number() && std::isfinite(v.get<double>()), file_, path, "expected a finite number");
+    return v.get<double>();
+  }
+  double Positive(const json& node, const std::string& path, const char* key) const {
+    const double value = Number(Field(node, path, key), Join(path, key));
+    Require(value > 0, file_, Join(path, key), "expected a size > 0, got " + std::to_string(value));
+    return value;
+  }
+  Eigen::Vector3d Vector(const json& v, const std::string& path) const {
+    Require(v.is_array() && v.size() == 3, file_, path, "expected an array of 3 numbers");
+    return {Number(v[0], path + "[0]"), Number(v[1], path + "[1]"), Number(v[2], path + "[2]")};
+  }
+  static std::string Join(const std::string& path, const char* key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Part ReadPart(const Reader& r, const json& node, const std::string& path, const fs::path& dir) {
+  Part part;
+  const std::string shape = r.String(node, path, "shape");
+  if (shape == "box") {
+    part.shape = Shape::kBox;
+    part.size = r.Vector(r.Field(node, path, "size"), path + ".size");
+    for (int k = 0; k < 3; ++k) {
+      Require(part.size[k] > 0, r.file(), path + ".size[" + std::to_string(k) + "]",
+              "expected a size > 0, got " + std::to_string(part.size[k]));
+    }
+  } else if (shape == "cylinder") {
+    part.shape = Shape::kCylinder;
+    part.radius = r.Positive(node, path, "radius");
+    part.height = r.Positive(node, path, "height");
+  } else if (shape == "sphere") {
+    part.shape = Shape::kSphere;
+    part.radius = r.Positive(node, path, "radius");
+  } else if (shape == "mesh") {
+    part.shape = Shape::kMesh;
+    const std::string rel = r.String(node, path, "path");
+    Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+    if (node.contains("scale")) {
+      const json& s = node["scale"];
+      scale = s.is_array() ? r.Vector(s, path + ".scale")
+                           : Eigen::Vector3d::Constant(r.Number(s, path + ".scale"));
+      Require((scale.array() > 0).all(), r.file(), path + ".scale", "expected scale > 0");
+    }
+    LoadObj(dir / rel, scale, part.mesh_vertices, part.mesh_triangles);
+  } else {
+    throw Error(r.file(), path + ".shape",
+                "expected box, cylinder, sphere or mesh, got '" + shape + "'");
+  }
+  const Eigen::Vector3d position = r.Vector(r.Field(node, path, "position"), path + ".position");
+  const Eigen::Vector3d rpy =
+      node.contains("rpy") ? r.Vector(node["rpy"], path + ".rpy") : Eigen::Vector3d::Zero();
+  part.T_W_P.linear() = RotationFromRpy(rpy);
+  part.T_W_P.translation() = position;
+  if (node.contains("color")) {
+    const json& c = node["color"];
+    Require(c.is_array() && c.size() == 3, r.file(), path + ".color", "expected [r, g, b]");
+    for (size_t k = 0; k < 3; ++k) {
+      Require(c[k].is_number_integer() && c[k].get<int>() >= 0 && c[k].get<int>() <= 255, r.file(),
+              path + ".color[" + std::to_string(k) + "]", "expected an integer 0..255");
+      part.color[k] = static_cast<uint8_t>(c[k].get<int>());
+    }
+  }
+  return part;
+}
+
+}  // namespace
+
+World LoadWorld(const fs::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path);
+  Require(in.good(), file, "", "cannot open world file");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw Error(file, "byte " + std::to_string(e.byte), "JSON parse error (truncated or malformed)");
+  }
+  const Reader r(file);
+  World world;
+  world.file = path;
+  const std::string format = r.String(root, "", "format");
+  Require(format == kFormat, file, "format",
+          std::string("expected '") + kFormat + "', got '" + format + "'");
+  world.name = root.contains("name") ? r.String(root, "", "name") : path.stem().string();
+  world.label_set = r.String(root, "", "label_set");
+  const LabelSet labels = [&] {
+    try {
+      return LabelSet::LoadNamed(world.label_set);
+    } catch (const Error& e) {
+      throw Error(file, "label_set", e.what());
+    }
+  }();
+
+  const json& bounds = r.Field(root, "", "bounds");
+  world.bounds.min = r.Vector(r.Field(bounds, "bounds", "min"), "bounds.min");
+  world.bounds.max = r.Vector(r.Field(bounds, "bounds", "max"), "bounds.max");
+  Require((world.bounds.max.array() > world.bounds.min.array()).all(), file, "bounds",
+          "expected max > min on every axis");
+
+  const json& start = r.Field(root, "", "start");
+  world.start_position = r.Vector(r.Field(start, "start", "position"), "start.position");
+  world.start_yaw = start.contains("yaw") ? r.Number(start["yaw"], "start.yaw") : 0.0;
+  Require(world.bounds.Contains(world.start_position), file, "start.position",
+          "the start lies outside bounds");
+
+  const json& objects = r.Field(root, "", "objects");
+  Require(objects.is_array() && !objects.empty(), file, "objects", "expected a non-empty array");
+  std::set<std::string> names;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const std::string opath = "objects[" + std::to_string(i) + "]";
+    Object object;
+    object.name = r.String(objects[i], opath, "name");
+    Require(!object.name.empty() && names.insert(object.name).second, file, opath + ".name",
+            "expected a unique, non-empty name");
+    object.class_name = r.String(objects[i], opath, "class");
+    const auto class_id = labels.Find(object.class_name);
+    Require(class_id.has_value(), file, opath + ".class",
+            "unknown class '" + object.class_name + "' (not in label set " + world.label_set + ")");
+    object.class_id = *class_id;
+    object.instance_id = static_cast<int>(i) + 1;
+    const json& parts = r.Field(objects[i], opath, "parts");
+    Require(parts.is_array() && !parts.empty(), file, opath + ".parts", "expected a non-empty array");
+    for (size_t k = 0; k < parts.size(); ++k) {
+      object.parts.push_back(
+          ReadPart(r, parts[k], opath + ".parts[" + std::to_string(k) + "]", path.parent_path()));
+    }
+    world.objects.push_back(std::move(object));
+  }
+  Require(world.objects.size() < 65535, file, "objects", "too many objects for 16-bit instances");
+  const int inside = world.ObjectAt(world.start_position);
+  Require(inside == 0, file, "start.position",
+          "the start lies inside object '" +
+              (inside > 0 ? world.objects[static_cast<size_t>(inside - 1)].name : "") + "'");
+  return world;
+}
+
+int World::ObjectAt(const Eigen::Vector3d& p_W) const {
+  for (const auto& object : objects) {
+    if (object.Contains(p_W)) return object.instance_id;
+  }
+  return 0;
+}
+
+bool Object::Contains(const Eigen::Vector3d& p_W) const {
+  for (const auto& part : parts) {
+    if (part.Contains(p_W)) return true;
+  }
+  return false;
+}
+
+}  // namespace semexp::world
