@@ -1,0 +1,1 @@
+semexp_test(test_render SOURCES renderer_test.cc LIBS semexp_render semexp_world)
