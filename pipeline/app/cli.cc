@@ -1,0 +1,116 @@
+#include "pipeline/app/cli.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+
+#include "pipeline/core/error.h"
+
+namespace semexp::app {
+namespace {
+
+std::string Dashed(std::string key) {
+  std::replace(key.begin(), key.end(), '_', '-');
+  return key;
+}
+
+class YamlConfig : public CLI::Config {
+ public:
+  std::string to_config(const CLI::App* app, bool default_also, bool /*write_description*/,
+                        std::string /*prefix*/) const override {
+    YAML::Emitter out;
+    out << YAML::BeginMap;
+    for (const CLI::Option* opt : app->get_options()) {
+      if (opt->get_lnames().empty() || !opt->get_configurable()) continue;
+      const std::string value = opt->count() > 0 ? opt->as<std::string>() : opt->get_default_str();
+      if (opt->count() == 0 && !default_also) continue;
+      out << YAML::Key << opt->get_lnames().front() << YAML::Value << value;
+    }
+    out << YAML::EndMap;
+    return std::string(out.c_str()) + "\n";
+  }
+
+  std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
+    YAML::Node root;
+    try {
+      root = YAML::Load(input);
+    } catch (const YAML::Exception& e) {
+      throw CLI::FileError("--config: YAML parse error at line " + std::to_string(e.mark.line + 1) +
+                           ": " + e.msg);
+    }
+    std::vector<CLI::ConfigItem> result;
+    if (root.IsNull()) return result;
+    if (!root.IsMap()) throw CLI::FileError("--config: expected a YAML mapping of option: value");
+    Collect(root, {}, result);
+    return result;
+  }
+
+ private:
+  static void Collect(const YAML::Node& map, const std::vector<std::string>& parents,
+                      std::vector<CLI::ConfigItem>& out) {
+    for (const auto& kv : map) {
+      const std::string key = Dashed(kv.first.as<std::string>());
+      const YAML::Node& value = kv.second;
+      if (value.IsMap()) {
+        auto nested = parents;
+        nested.push_back(key);
+        Collect(value, nested, out);
+        continue;
+      }
+      CLI::ConfigItem item;
+      item.parents = parents;
+      item.name = key;
+      if (value.IsSequence()) {
+        for (const auto& v : value) item.inputs.push_back(v.as<std::string>());
+      } else if (!value.IsNull()) {
+        item.inputs.push_back(value.as<std::string>());
+      }
+      out.push_back(std::move(item));
+    }
+  }
+};
+
+bool NeedsQuoting(const std::string& arg) {
+  if (arg.empty()) return true;
+  return arg.find_first_not_of(
+             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=,:+@%") !=
+         std::string::npos;
+}
+
+}  // namespace
+
+std::shared_ptr<CLI::Config> MakeYamlConfig() { return std::make_shared<YamlConfig>(); }
+
+nlohmann::json OptionsJson(const CLI::App& app) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const CLI::Option* opt : app.get_options()) {
+    if (opt->get_lnames().empty()) continue;
+    const std::string& name = opt->get_lnames().front();
+    if (name == "help" || name == "version" || name == "config") continue;
+    if (opt->count() > 0) {
+      const auto& results = opt->results();
+      json[name] = results.size() == 1 ? nlohmann::json(results.front()) : nlohmann::json(results);
+    } else {
+      json[name] = opt->get_default_str();
+    }
+  }
+  return json;
+}
+
+std::string JoinCommandLine(int argc, char** argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (i > 0) line += ' ';
+    if (!NeedsQuoting(arg)) {
+      line += arg;
+      continue;
+    }
+    line += '\'';
+    for (char c : arg) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += '\'';
+  }
+  return line;
+}
+
+}  // namespace semexp::app

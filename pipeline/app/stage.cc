@@ -1,0 +1,82 @@
+#include "pipeline/app/stage.h"
+
+#include <cstdio>
+#include <iostream>
+
+#include "pipeline/app/cli.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
+
+namespace semexp::app {
+
+std::string Version() { return SEMEXP_VERSION; }
+
+void StageContext::Log(const std::string& line) const {
+  if (!quiet) std::cerr << "semexp-" << stage << ": " << line << "\n";
+}
+
+Stage::Stage(std::string name, std::string description)
+    : name_(std::move(name)), app_(std::move(description), "semexp-" + name_) {
+  // --help shows every option with its default (DESIGN §3).
+  app_.option_defaults()->always_capture_default();
+  app_.config_formatter(MakeYamlConfig());
+  app_.allow_config_extras(CLI::config_extras_mode::error);
+  app_.set_config("--config", "", "YAML file of stage options (command line wins)");
+  app_.set_version_flag("--version", "semexp " + Version());
+  app_.add_option("--run", common_.run_dir, "Run directory (created if missing)")->required();
+  app_.add_flag("--quiet", common_.quiet, "No informational messages");
+  app_.add_option("--progress", common_.progress, "Progress bar on stderr: auto|always|never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
+}
+
+int Stage::Main(int argc, char** argv, const std::function<void()>& check,
+                const std::function<void(StageContext&)>& run) {
+  const std::string prog = "semexp-" + name_;
+  try {
+    app_.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app_.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app_.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << prog << ": usage: " << e.what() << " (see --help)\n";
+    return static_cast<int>(ExitCode::kUsage);
+  }
+
+  try {
+    check();
+  } catch (const Error& e) {
+    std::cerr << prog << ": usage: " << e.what() << "\n";
+    return static_cast<int>(ExitCode::kUsage);
+  }
+
+  StageContext ctx;
+  ctx.stage = name_;
+  ctx.run_dir = common_.run_dir;
+  ctx.quiet = common_.quiet;
+  ctx.progress = ParseProgressMode(common_.progress);
+  try {
+    EnsureWritableDir(ctx.run_dir);
+    db::Database database = db::Database::Open(ctx.run_dir / "run.db");
+    db::StageRun stage_run(database, ctx.run_dir,
+                           {name_, Version(), JoinCommandLine(argc, argv), OptionsJson(app_).dump()});
+    ctx.db = &database;
+    ctx.run = &stage_run;
+    try {
+      run(ctx);
+    } catch (const std::exception& e) {
+      stage_run.Fail(e.what());
+      throw;
+    }
+    stage_run.Finish();
+    return static_cast<int>(ExitCode::kOk);
+  } catch (const Error& e) {
+    std::cerr << prog << ": error: " << e.what() << "\n";
+    return static_cast<int>(e.code());
+  } catch (const std::exception& e) {
+    std::cerr << prog << ": error: " << e.what() << "\n";
+    return static_cast<int>(ExitCode::kFailed);
+  }
+}
+
+}  // namespace semexp::app
