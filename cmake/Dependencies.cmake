@@ -19,3 +19,10 @@ foreach(tgt Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 Pkg
     endif()
   endif()
 endforeach()
+
+# OctoMap has old-style CMake: target `octomap`, ${OCTOMAP_LIBRARIES}, ${OCTOMAP_INCLUDE_DIRS}.
+find_package(octomap REQUIRED)
+# PCL only for PCD I/O; its headers stay inside pipeline/cloud/*.cc.
+find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+# OpenCV DNN for the onnx segmentation backend.
+find_package(OpenCV REQUIRED COMPONENTS dnn)

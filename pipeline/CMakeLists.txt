@@ -1,8 +1,7 @@
-# One static library per module; stages link the ones they need.
-add_subdirectory(core)
-add_subdirectory(db)
-add_subdirectory(io)
-add_subdirectory(world)
-add_subdirectory(render)
-add_subdirectory(sensor)
-add_subdirectory(app)
+# One static library per module; stages link the ones they need. A module folder without a
+# CMakeLists.txt yet is skipped, so modules can land one at a time.
+foreach(module core db io world render app sensor segmentation cloud map)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,8 +1,14 @@
-# One thin executable per stage: semexp-<stage>.
+# One thin executable per stage: semexp-<stage>, linking semexp_app and the stage's modules.
 function(semexp_stage name)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/main.cc)
+    return()
+  endif()
   add_executable(semexp-${name} ${name}/main.cc)
   target_link_libraries(semexp-${name} PRIVATE semexp_app ${ARGN})
   semexp_warnings(semexp-${name})
 endfunction()
 
 semexp_stage(simulate semexp_sensor)
+semexp_stage(segment semexp_segmentation)
+semexp_stage(annotate semexp_cloud)
+semexp_stage(fuse semexp_map)

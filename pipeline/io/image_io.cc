@@ -37,7 +37,9 @@ cv::Mat ReadChecked(const fs::path& path, int want_depth, int want_channels) {
 }
 
 template <typename T>
-Image<T> FromMat(const cv::Mat& mat) {
+Image<T> FromMat(cv::Mat mat) {
+  // Channel 0 is the PNG's red in memory; OpenCV keeps BGR order.
+  if (mat.channels() == 3) cv::cvtColor(mat, mat, cv::COLOR_BGR2RGB);
   Image<T> image(mat.cols, mat.rows, mat.channels());
   for (int y = 0; y < mat.rows; ++y) {
     std::memcpy(&image.at(0, y), mat.ptr(y), sizeof(T) * mat.cols * mat.channels());
@@ -64,9 +66,8 @@ ImageU8 ReadPngRgb(const fs::path& path) {
   cv::Mat mat = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   if (mat.empty()) throw Error(path.string(), "", "not a readable PNG (truncated or corrupt)");
   if (mat.depth() != CV_8U) throw Error(path.string(), "bit depth", "expected an 8-bit colour PNG");
-  if (mat.channels() == 4) cv::cvtColor(mat, mat, cv::COLOR_BGRA2RGB);
-  else if (mat.channels() == 3) cv::cvtColor(mat, mat, cv::COLOR_BGR2RGB);
-  else if (mat.channels() == 1) cv::cvtColor(mat, mat, cv::COLOR_GRAY2RGB);
+  if (mat.channels() == 4) cv::cvtColor(mat, mat, cv::COLOR_BGRA2BGR);
+  else if (mat.channels() == 1) cv::cvtColor(mat, mat, cv::COLOR_GRAY2BGR);
   return FromMat<uint8_t>(mat);
 }
 
@@ -74,6 +75,14 @@ ImageU8 ReadPngGray8(const fs::path& path) { return FromMat<uint8_t>(ReadChecked
 
 ImageU16 ReadPngGray16(const fs::path& path) {
   return FromMat<uint16_t>(ReadChecked(path, CV_16U, 1));
+}
+
+ImageU8 ReadPng8(const fs::path& path, int channels) {
+  return FromMat<uint8_t>(ReadChecked(path, CV_8U, channels));
+}
+
+ImageU16 ReadPng16(const fs::path& path, int channels) {
+  return FromMat<uint16_t>(ReadChecked(path, CV_16U, channels));
 }
 
 void WritePng(const fs::path& path, const ImageU8& image) {
@@ -92,9 +101,18 @@ void WritePng(const fs::path& path, const ImageU8& image) {
 }
 
 void WritePng(const fs::path& path, const ImageU16& image) {
-  if (image.channels != 1) throw Error(path.string(), "channels", "16-bit PNGs are single-channel");
-  const cv::Mat mat(image.height, image.width, CV_16UC1, const_cast<uint16_t*>(image.data.data()));
-  WriteMat(path, mat);
+  if (image.channels != 1 && image.channels != 3) {
+    throw Error(path.string(), "channels", "can only write 1 or 3 channel 16-bit PNGs");
+  }
+  cv::Mat mat(image.height, image.width, CV_16UC(image.channels),
+              const_cast<uint16_t*>(image.data.data()));
+  if (image.channels == 3) {
+    cv::Mat bgr;
+    cv::cvtColor(mat, bgr, cv::COLOR_RGB2BGR);
+    WriteMat(path, bgr);
+  } else {
+    WriteMat(path, mat);
+  }
 }
 
 }  // namespace semexp::io

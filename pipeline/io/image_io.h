@@ -13,9 +13,12 @@ namespace fs = std::filesystem;
 ImageU8 ReadPngRgb(const fs::path& path);
 ImageU8 ReadPngGray8(const fs::path& path);
 ImageU16 ReadPngGray16(const fs::path& path);
+// Exactly `channels` channels (1 or 3) of the given bit depth; channel 0 is the PNG's red.
+ImageU8 ReadPng8(const fs::path& path, int channels);
+ImageU16 ReadPng16(const fs::path& path, int channels);
 
 // Deterministic PNG writing (same pixels → same bytes). Parent directories must exist.
 void WritePng(const fs::path& path, const ImageU8& image);  // 1 (gray) or 3 (RGB) channels
-void WritePng(const fs::path& path, const ImageU16& image);  // 1 channel
+void WritePng(const fs::path& path, const ImageU16& image);  // 1 or 3 channels
 
 }  // namespace semexp::io

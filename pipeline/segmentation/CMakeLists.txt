@@ -1,0 +1,3 @@
+add_library(semexp_segmentation STATIC segmentation_io.cc)
+target_link_libraries(semexp_segmentation PUBLIC semexp_io PRIVATE yaml-cpp)
+semexp_warnings(semexp_segmentation)
