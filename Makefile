@@ -10,7 +10,7 @@ DEPS := build-essential cmake pkg-config \
         libeigen3-dev libopencv-dev libsqlite3-dev sqlite3 libssl-dev \
         liboctomap-dev octomap-tools libpcl-dev pcl-tools libosmesa6-dev \
         libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
-        libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+        libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-onnx
 
 .PHONY: all deps configure build test paper demo clean format tidy
 

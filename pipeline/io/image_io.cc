@@ -7,6 +7,7 @@
 #include <string>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
 
 namespace semexp::io {
 namespace {
@@ -19,10 +20,36 @@ const char* DepthName(int depth) {
   }
 }
 
-cv::Mat ReadChecked(const fs::path& path, int want_depth, int want_channels) {
+// Whether a file with the PNG signature holds whole chunks up to IEND. libpng prints its own
+// "libpng error" line on stderr for a truncated file; refusing it first keeps errors one line.
+bool PngChunksComplete(const std::string& bytes) {
+  static constexpr char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.compare(0, 8, kSignature, 8) != 0) return true;  // not PNG: leave it to the decoder
+  size_t pos = 8;
+  while (pos + 12 <= bytes.size()) {
+    const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + pos);
+    const size_t length = (size_t{p[0]} << 24) | (size_t{p[1]} << 16) | (size_t{p[2]} << 8) | p[3];
+    if (length > bytes.size() - pos - 12) return false;
+    if (bytes.compare(pos + 4, 4, "IEND") == 0) return true;
+    pos += 12 + length;
+  }
+  return false;
+}
+
+cv::Mat ReadImage(const fs::path& path) {
   if (!fs::exists(path)) throw Error(path.string(), "", "file not found");
-  const cv::Mat mat = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  const std::string bytes = ReadFile(path);
+  if (bytes.empty() || !PngChunksComplete(bytes)) {
+    throw Error(path.string(), "", "not a readable PNG (truncated or corrupt)");
+  }
+  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
+  cv::Mat mat = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
   if (mat.empty()) throw Error(path.string(), "", "not a readable PNG (truncated or corrupt)");
+  return mat;
+}
+
+cv::Mat ReadChecked(const fs::path& path, int want_depth, int want_channels) {
+  const cv::Mat mat = ReadImage(path);
   if (mat.depth() != want_depth) {
     throw Error(path.string(), "bit depth",
                 std::string("expected a ") + DepthName(want_depth) + " PNG, got " +
@@ -62,9 +89,7 @@ void WriteMat(const fs::path& path, const cv::Mat& mat) {
 }  // namespace
 
 ImageU8 ReadPngRgb(const fs::path& path) {
-  if (!fs::exists(path)) throw Error(path.string(), "", "file not found");
-  cv::Mat mat = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (mat.empty()) throw Error(path.string(), "", "not a readable PNG (truncated or corrupt)");
+  cv::Mat mat = ReadImage(path);
   if (mat.depth() != CV_8U) throw Error(path.string(), "bit depth", "expected an 8-bit colour PNG");
   if (mat.channels() == 4) cv::cvtColor(mat, mat, cv::COLOR_BGRA2BGR);
   else if (mat.channels() == 1) cv::cvtColor(mat, mat, cv::COLOR_GRAY2BGR);

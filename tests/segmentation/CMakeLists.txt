@@ -1,0 +1,4 @@
+semexp_test(test_segmentation
+  SOURCES noise_model_test.cc onnx_test.cc synthetic_test.cc topk_test.cc
+  LIBS semexp_segmentation)
+target_include_directories(test_segmentation PRIVATE ${PROJECT_SOURCE_DIR})
