@@ -1,8 +1,19 @@
 # End-to-end tests of each stage executable: tests/stages/<stage>_test.cc → test_stage_<stage>.
+# Each may run any stage binary (to build its inputs), so each depends on all of them.
+set(stage_exes)
+foreach(stage simulate segment annotate fuse)
+  if(TARGET semexp-${stage})
+    list(APPEND stage_exes semexp-${stage})
+  endif()
+endforeach()
+set(SEMEXP_STAGE_TEST_LIBS_annotate semexp_cloud)
+set(SEMEXP_STAGE_TEST_LIBS_fuse semexp_world semexp_segmentation
+    semexp_map)
 foreach(stage simulate segment annotate fuse)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_test.cc)
-    semexp_test(test_stage_${stage} SOURCES ${stage}_test.cc LIBS semexp_db semexp_io)
+    semexp_test(test_stage_${stage} SOURCES ${stage}_test.cc
+                LIBS semexp_db semexp_io ${SEMEXP_STAGE_TEST_LIBS_${stage}})
     target_include_directories(test_stage_${stage} PRIVATE ${PROJECT_SOURCE_DIR})
-    add_dependencies(test_stage_${stage} semexp-${stage})
+    add_dependencies(test_stage_${stage} ${stage_exes})
   endif()
 endforeach()

@@ -1,0 +1,137 @@
+#include "pipeline/map/fuse.h"
+
+#include <array>
+#include <cstdio>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/cloud/cloud.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
+#include "pipeline/core/labels.h"
+#include "pipeline/core/progress.h"
+#include "pipeline/db/database.h"
+#include "pipeline/io/flight.h"
+#include "pipeline/map/map_io.h"
+
+namespace semexp::map {
+namespace {
+
+std::string SnapshotName(int iteration) {
+  std::array<char, 32> name{};
+  std::snprintf(name.data(), name.size(), "iter_%04d.ot", iteration);
+  return name.data();
+}
+
+void InsertUpdates(db::Database& database, int64_t stage_run_id, const io::FlightFrame& frame,
+                   const std::vector<VoxelUpdate>& updates) {
+  db::Transaction tx(database);
+  auto insert = database.Prepare(
+      "INSERT INTO voxel_updates (stage_run_id, frame, iteration, key_x, key_y, key_z,"
+      " observed_class, observed_conf, fused_class, fused_conf, visits, occupancy)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const VoxelUpdate& u : updates) {
+    insert.Run(stage_run_id, frame.timestamp, frame.iteration, static_cast<int>(u.key[0]),
+               static_cast<int>(u.key[1]), static_cast<int>(u.key[2]), u.observed_label - 1,
+               static_cast<double>(u.observed_confidence), u.fused_label - 1,
+               static_cast<double>(u.fused_confidence), static_cast<int>(u.visits),
+               static_cast<double>(u.occupancy));
+  }
+  tx.Commit();
+}
+
+}  // namespace
+
+void FuseOptions::Check() {
+  if (fusion == "max") {
+    integrator.fusion = Fusion::kMax;
+  } else if (fusion == "bayes") {
+    integrator.fusion = Fusion::kBayes;
+  } else {
+    throw UsageError("--fusion", "expected max or bayes, got '" + fusion + "'");
+  }
+  if (compat == "seed-code") {
+    // The authors' octomap generator: free space carved to 3 m, points beyond range dropped.
+    integrator.carve_range = std::min(3.0, integrator.max_range);
+    integrator.carve_far_points = false;
+  } else if (compat != "none") {
+    throw UsageError("--compat", "expected none or seed-code, got '" + compat + "'");
+  }
+  if (snapshot_every < 1) throw UsageError("--snapshot-every", "expected >= 1");
+  integrator.Check();
+}
+
+void Fuse(FuseOptions options, app::StageContext& ctx) {
+  const io::Flight flight = io::ReadFlight(ctx.run_dir / "flight");
+  const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
+  options.integrator.num_classes = static_cast<int>(labels.size());
+  options.integrator.Check();
+  const fs::path clouds_dir = ctx.run_dir / "clouds";
+  Require(fs::is_directory(clouds_dir), clouds_dir.string(), "", "not found (run semexp-annotate first)");
+
+  // A previous fuse's history is replaced only when this one succeeds.
+  const int64_t run_id = ctx.run->id();
+  struct HistoryGuard {
+    db::Database& db;
+    int64_t run_id;
+    bool keep = false;
+    ~HistoryGuard() {
+      if (keep) return;
+      try {
+        db.Prepare("DELETE FROM voxel_updates WHERE stage_run_id = ?").Run(run_id);
+      } catch (...) {  // the stage is failing already; its run row says so
+      }
+    }
+  } guard{*ctx.db, run_id};
+
+  StagingDir staging(ctx.run_dir / "map");
+  const fs::path snapshots = staging.path() / "snapshots";
+  EnsureWritableDir(snapshots);
+
+  SemanticOcTree tree(options.integrator.resolution);
+  Integrator integrator(tree, options.integrator);
+  std::vector<VoxelUpdate> updates;
+  Progress progress("fuse", flight.frames.size(), ctx.progress);
+  for (size_t i = 0; i < flight.frames.size(); ++i) {
+    const io::FlightFrame& frame = flight.frames[i];
+    const fs::path cloud_path = cloud::CloudPath(ctx.run_dir, frame.timestamp);
+    const cloud::AnnotatedCloud cloud = cloud::ReadCloud(cloud_path);
+    updates.clear();
+    try {
+      integrator.Integrate(cloud, options.history ? &updates : nullptr);
+    } catch (const Error& e) {
+      throw Error(cloud_path.string(), e.field(), e.message());
+    }
+    if (options.history) InsertUpdates(*ctx.db, run_id, frame, updates);
+    ctx.run->AddArtifact(db::Role::kIn, cloud_path);
+    const bool last_of_iteration =
+        i + 1 == flight.frames.size() || flight.frames[i + 1].iteration != frame.iteration;
+    const bool last = i + 1 == flight.frames.size();
+    if (last_of_iteration && (frame.iteration % options.snapshot_every == 0 || last)) {
+      WriteSemanticTree(tree, snapshots / SnapshotName(frame.iteration));
+    }
+    progress.Tick();
+  }
+  progress.Done();
+
+  WriteSemanticTree(tree, staging.path() / "map.ot");
+  WriteOccupancyBinary(tree, staging.path() / "map.bt");
+  WriteClassColorTree(tree, labels, staging.path() / "map_color.ot");
+  // explore_final.ot is semexp-explore's (the loop's own map, which this one must reproduce):
+  // replacing map/ keeps it.
+  const fs::path explore_final = ctx.run_dir / "map" / "explore_final.ot";
+  if (fs::exists(explore_final)) fs::copy_file(explore_final, staging.path() / "explore_final.ot");
+  staging.Commit();
+  ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "flight" / "flight.yaml");
+  for (const char* name : {"map.ot", "map.bt", "map_color.ot"}) {
+    ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "map" / name);
+  }
+  ctx.run->AddOutputsUnder(ctx.run_dir / "map" / "snapshots");
+
+  ctx.db->Prepare("DELETE FROM voxel_updates WHERE stage_run_id != ?").Run(run_id);
+  guard.keep = true;
+  ctx.Log("fused " + std::to_string(flight.frames.size()) + " frames into " +
+          (ctx.run_dir / "map" / "map.ot").string() + " (" + std::to_string(tree.size()) +
+          " nodes)");
+}
+
+}  // namespace semexp::map

@@ -1,0 +1,117 @@
+#include "pipeline/map/semantic_octree.h"
+
+#include <bitset>
+#include <istream>
+#include <ostream>
+
+#include "pipeline/core/error.h"
+
+namespace semexp::map {
+namespace {
+
+static_assert(sizeof(SemanticOcTreeNode) == 24, "node layout grew: check issue 8's memory budget");
+
+template <typename T>
+void Put(std::ostream& s, const T& value) {
+  s.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+template <typename T>
+void Get(std::istream& s, T& value) {
+  s.read(reinterpret_cast<char*>(&value), sizeof(T));
+}
+
+// Registers the tree type with OctoMap when the library is loaded (pattern of ColorOcTree).
+struct Registrar {
+  Registrar() { SemanticOcTree::EnsureRegistered(); }
+};
+const Registrar kRegistrar;
+
+}  // namespace
+
+void SemanticOcTree::EnsureRegistered() {
+  static const bool registered = [] {
+    auto* prototype = new SemanticOcTree(0.1);
+    prototype->clearKeyRays();
+    registerTreeType(prototype);
+    return true;
+  }();
+  (void)registered;
+}
+
+SemanticOcTree::SemanticOcTree(double res) : octomap::OccupancyOcTreeBase<SemanticOcTreeNode>(res) {}
+
+TopK& SemanticOcTree::MutableTopK(SemanticOcTreeNode& node) {
+  if (node.topk == 0) {
+    topk_pool_.emplace_back();
+    node.topk = static_cast<uint32_t>(topk_pool_.size());
+  }
+  return topk_pool_[node.topk - 1];
+}
+
+const TopK* SemanticOcTree::FindTopK(const SemanticOcTreeNode& node) const {
+  return node.topk == 0 ? nullptr : &topk_pool_[node.topk - 1];
+}
+
+std::ostream& SemanticOcTree::writeData(std::ostream& s) const {
+  if (root != nullptr) WriteRecursive(root, s);
+  return s;
+}
+
+std::istream& SemanticOcTree::readData(std::istream& s) {
+  clear();
+  topk_pool_.clear();
+  root = new SemanticOcTreeNode();
+  ReadRecursive(root, s);
+  if (!s) throw Error("", "SemanticOcTree", "truncated or corrupt tree data");
+  tree_size = calcNumNodes();
+  return s;
+}
+
+void SemanticOcTree::WriteRecursive(const SemanticOcTreeNode* node, std::ostream& s) const {
+  Put(s, node->getValue());
+  Put(s, node->label);
+  Put(s, node->visits);
+  Put(s, node->confidence);
+  const TopK* topk = FindTopK(*node);
+  const uint8_t has_topk = topk != nullptr ? 1 : 0;
+  Put(s, has_topk);
+  if (topk != nullptr) {
+    for (int i = 0; i < TopK::kSize; ++i) Put(s, topk->label[static_cast<size_t>(i)]);
+    for (int i = 0; i < TopK::kSize; ++i) Put(s, topk->prob[static_cast<size_t>(i)]);
+  }
+  std::bitset<8> children;
+  for (unsigned i = 0; i < 8; ++i) children[i] = nodeChildExists(node, i);
+  const auto bits = static_cast<char>(children.to_ulong());
+  s.write(&bits, 1);
+  for (unsigned i = 0; i < 8; ++i) {
+    if (children[i]) WriteRecursive(getNodeChild(node, i), s);
+  }
+}
+
+void SemanticOcTree::ReadRecursive(SemanticOcTreeNode* node, std::istream& s) {
+  float value = 0;
+  Get(s, value);
+  node->setValue(value);
+  Get(s, node->label);
+  Get(s, node->visits);
+  Get(s, node->confidence);
+  uint8_t has_topk = 0;
+  Get(s, has_topk);
+  node->topk = 0;
+  if (has_topk != 0) {
+    TopK& topk = MutableTopK(*node);
+    for (int i = 0; i < TopK::kSize; ++i) Get(s, topk.label[static_cast<size_t>(i)]);
+    for (int i = 0; i < TopK::kSize; ++i) Get(s, topk.prob[static_cast<size_t>(i)]);
+  }
+  char bits = 0;
+  s.read(&bits, 1);
+  if (!s) return;
+  const std::bitset<8> children(static_cast<unsigned long>(static_cast<unsigned char>(bits)));
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!children[i]) continue;
+    ReadRecursive(createNodeChild(node, i), s);
+    if (!s) return;
+  }
+}
+
+}  // namespace semexp::map

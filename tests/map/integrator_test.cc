@@ -1,0 +1,198 @@
+// The integrator against stock OctoMap and hand-computed aggregation.
+#include "pipeline/map/integrator.h"
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <random>
+
+namespace semexp::map {
+namespace {
+
+cloud::AnnotatedPoint Point(float x, float y, float z, uint32_t label = 0, float conf = 0) {
+  cloud::AnnotatedPoint p;
+  p.p_W = {x, y, z};
+  p.label = label;
+  p.confidence = conf;
+  return p;
+}
+
+cloud::AnnotatedCloud Cloud(const Eigen::Vector3d& origin, std::vector<cloud::AnnotatedPoint> pts) {
+  cloud::AnnotatedCloud c;
+  c.T_W_C.translation() = origin;
+  c.points = std::move(pts);
+  return c;
+}
+
+// Stock OctoMap with the same parameters.
+octomap::OcTree StockTree(const IntegratorOptions& o) {
+  octomap::OcTree tree(o.resolution);
+  tree.setProbHit(o.prob_hit);
+  tree.setProbMiss(o.prob_miss);
+  tree.setClampingThresMin(o.clamp_min);
+  tree.setClampingThresMax(o.clamp_max);
+  tree.setOccupancyThres(o.occupancy_threshold);
+  return tree;
+}
+
+void StockInsert(octomap::OcTree& tree, const cloud::AnnotatedCloud& c, double max_range) {
+  octomap::Pointcloud scan;
+  for (const auto& p : c.points) scan.push_back(p.p_W.x(), p.p_W.y(), p.p_W.z());
+  const Eigen::Vector3d o = c.T_W_C.translation();
+  tree.insertPointCloud(scan, octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()),
+                                               static_cast<float>(o.z())),
+                        max_range);
+}
+
+// Every leaf of ours equals the stock leaf at the same key and depth, and the counts agree.
+void ExpectSameOccupancy(const SemanticOcTree& ours, const octomap::OcTree& stock) {
+  ASSERT_EQ(ours.getNumLeafNodes(), stock.getNumLeafNodes());
+  size_t compared = 0;
+  for (auto it = ours.begin_leafs(), end = ours.end_leafs(); it != end; ++it) {
+    const octomap::OcTreeNode* node = stock.search(it.getKey(), it.getDepth());
+    ASSERT_NE(node, nullptr);
+    ASSERT_EQ(node->getLogOdds(), it->getLogOdds()) << "at depth " << it.getDepth();
+    ++compared;
+  }
+  EXPECT_GT(compared, 100U);
+}
+
+TEST(Integrator, OccupancyIdenticalToStockInsertPointCloud) {
+  // Random surfaces in a room seen from several origins, some points beyond the 5 m range.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-6.0F, 6.0F);
+  std::uniform_real_distribution<float> h(0.0F, 2.5F);
+  IntegratorOptions options;
+  SemanticOcTree ours(options.resolution);
+  Integrator integrator(ours, options);
+  octomap::OcTree stock = StockTree(options);
+  for (int frame = 0; frame < 6; ++frame) {
+    const Eigen::Vector3d origin(0.3 * frame - 0.7, 0.11 * frame, 1.0 + 0.05 * frame);
+    std::vector<cloud::AnnotatedPoint> pts;
+    for (int i = 0; i < 4000; ++i) pts.push_back(Point(u(rng), u(rng), h(rng), 1 + i % 3, 0.5F));
+    for (int i = 0; i < 200; ++i) pts.push_back(Point(3.0F, 0.01F * i, 1.0F));  // a wall
+    const auto c = Cloud(origin, pts);
+    integrator.Integrate(c, nullptr);
+    StockInsert(stock, c, options.max_range);
+  }
+  ExpectSameOccupancy(ours, stock);
+}
+
+TEST(Integrator, OneRayFreeCellsAndEndpoint) {
+  IntegratorOptions options;
+  options.resolution = 0.5;
+  SemanticOcTree tree(options.resolution);
+  Integrator integrator(tree, options);
+  // Along +x from the centre of voxel 0 to the centre of voxel 4: voxels 0..3 free, 4 occupied.
+  integrator.Integrate(Cloud({0.25, 0.25, 0.25}, {Point(2.25F, 0.25F, 0.25F)}), nullptr);
+  const float miss = octomap::logodds(0.4);
+  const float hit = octomap::logodds(0.7);
+  for (int i = 0; i < 4; ++i) {
+    const auto* n = tree.search(0.25 + 0.5 * i, 0.25, 0.25);
+    ASSERT_NE(n, nullptr) << i;
+    EXPECT_FLOAT_EQ(n->getLogOdds(), miss);
+  }
+  const auto* end = tree.search(2.25, 0.25, 0.25);
+  ASSERT_NE(end, nullptr);
+  EXPECT_FLOAT_EQ(end->getLogOdds(), hit);
+  EXPECT_EQ(tree.search(2.75, 0.25, 0.25), nullptr);
+}
+
+TEST(Integrator, CarveRangeStopsFreeSpaceButKeepsTheSurface) {
+  IntegratorOptions options;
+  options.resolution = 0.5;
+  options.carve_range = 1.0;
+  SemanticOcTree tree(options.resolution);
+  Integrator integrator(tree, options);
+  integrator.Integrate(Cloud({0.25, 0.25, 0.25}, {Point(3.25F, 0.25F, 0.25F, 2, 0.9F)}), nullptr);
+  EXPECT_NE(tree.search(0.25, 0.25, 0.25), nullptr);
+  EXPECT_NE(tree.search(0.75, 0.25, 0.25), nullptr);
+  EXPECT_EQ(tree.search(1.75, 0.25, 0.25), nullptr);  // beyond the carve range: unknown
+  const auto* end = tree.search(3.25, 0.25, 0.25);
+  ASSERT_NE(end, nullptr);
+  EXPECT_TRUE(tree.isNodeOccupied(end));
+  EXPECT_EQ(end->label, 2);
+}
+
+TEST(Integrator, FarPointsCarveOnlyWhenAsked) {
+  IntegratorOptions options;
+  options.resolution = 0.5;
+  options.max_range = 2.0;
+  options.carve_range = 2.0;
+  SemanticOcTree tree(options.resolution);
+  Integrator integrator(tree, options);
+  integrator.Integrate(Cloud({0.25, 0.25, 0.25}, {Point(4.25F, 0.25F, 0.25F)}), nullptr);
+  EXPECT_NE(tree.search(1.25, 0.25, 0.25), nullptr);   // carved
+  EXPECT_EQ(tree.search(4.25, 0.25, 0.25), nullptr);   // not a surface
+  options.carve_far_points = false;
+  SemanticOcTree ignoring(options.resolution);
+  Integrator(ignoring, options).Integrate(Cloud({0.25, 0.25, 0.25}, {Point(4.25F, 0.25F, 0.25F)}), nullptr);
+  EXPECT_EQ(ignoring.size(), 0U);
+}
+
+TEST(Integrator, PointsOfOneFrameInOneVoxelMakeOneObservation) {
+  IntegratorOptions options;
+  options.resolution = 0.5;
+  SemanticOcTree tree(options.resolution);
+  Integrator integrator(tree, options);
+  // Class 4 with 0.6 and 0.8 (sum 1.4) beats class 7 with 0.9: observation (4, 0.7).
+  std::vector<VoxelUpdate> updates;
+  integrator.Integrate(Cloud({0.25, 0.25, 0.25}, {Point(2.1F, 0.2F, 0.2F, 4, 0.6F),
+                                                   Point(2.3F, 0.3F, 0.3F, 4, 0.8F),
+                                                   Point(2.4F, 0.1F, 0.4F, 7, 0.9F)}),
+                       &updates);
+  ASSERT_EQ(updates.size(), 1U);
+  EXPECT_EQ(updates[0].observed_label, 4);
+  EXPECT_FLOAT_EQ(updates[0].observed_confidence, 0.7F);
+  EXPECT_EQ(updates[0].fused_label, 4);
+  EXPECT_EQ(updates[0].visits, 1);
+  EXPECT_NEAR(updates[0].occupancy, 0.7, 1e-6);
+  // A second frame: visits count frames, not points; max fusion averages 0.7 and 0.9.
+  updates.clear();
+  integrator.Integrate(Cloud({0.25, 0.75, 0.25}, {Point(2.2F, 0.2F, 0.2F, 4, 0.9F),
+                                                   Point(2.2F, 0.3F, 0.2F, 4, 0.9F)}),
+                       &updates);
+  ASSERT_EQ(updates.size(), 1U);
+  EXPECT_EQ(updates[0].visits, 2);
+  EXPECT_FLOAT_EQ(updates[0].fused_confidence, 0.8F);
+  const auto* node = tree.search(2.25, 0.25, 0.25);
+  ASSERT_NE(node, nullptr);
+  EXPECT_EQ(node->visits, 2);
+  EXPECT_FLOAT_EQ(node->confidence, 0.8F);
+}
+
+TEST(Integrator, BayesAggregatesTheMeanDistribution) {
+  IntegratorOptions options;
+  options.resolution = 0.5;
+  options.fusion = Fusion::kBayes;
+  options.num_classes = 10;
+  options.bayes_floor = 1e-6F;
+  SemanticOcTree tree(options.resolution);
+  Integrator integrator(tree, options);
+  auto p1 = Point(2.1F, 0.2F, 0.2F, 3, 0.6F);
+  p1.label_alt = {5, 0};
+  p1.confidence_alt = {0.4F, 0};
+  auto p2 = Point(2.2F, 0.2F, 0.2F, 5, 0.8F);
+  p2.label_alt = {3, 0};
+  p2.confidence_alt = {0.2F, 0};
+  auto c = Cloud({0.25, 0.25, 0.25}, {p1, p2});
+  c.has_topk = true;
+  std::vector<VoxelUpdate> updates;
+  integrator.Integrate(c, &updates);
+  // Mean: class 5 (0.4 + 0.8) / 2 = 0.6, class 3 (0.6 + 0.2) / 2 = 0.4; from a uniform prior the
+  // posterior is the observation.
+  ASSERT_EQ(updates.size(), 1U);
+  EXPECT_EQ(updates[0].observed_label, 5);
+  EXPECT_FLOAT_EQ(updates[0].observed_confidence, 0.6F);
+  EXPECT_EQ(updates[0].fused_label, 5);
+  EXPECT_NEAR(updates[0].fused_confidence, 0.6F, 1e-5);
+  const auto* node = tree.search(2.25, 0.25, 0.25);
+  ASSERT_NE(node, nullptr);
+  const TopK* topk = tree.FindTopK(*node);
+  ASSERT_NE(topk, nullptr);
+  EXPECT_EQ(topk->label[1], 3);
+  EXPECT_NEAR(topk->prob[1], 0.4F, 1e-5);
+}
+
+}  // namespace
+}  // namespace semexp::map
