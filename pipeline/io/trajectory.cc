@@ -29,7 +29,38 @@ double ParseNumber(const std::string& text, const std::string& file, const std::
   return value;
 }
 
+// Parses the 8 columns of one TUM line (already split); `where` names it in errors.
+StampedPose ParseColumns(const std::vector<std::string>& cols, const std::string& file,
+                         const std::string& where) {
+  Require(cols.size() == kColumns.size(), file, where,
+          "expected 8 columns 'timestamp tx ty tz qx qy qz qw', got " + std::to_string(cols.size()));
+  std::array<double, 8> v{};
+  for (size_t i = 0; i < v.size(); ++i) v[i] = ParseNumber(cols[i], file, where, kColumns[i]);
+  const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+  Require(std::abs(q.norm() - 1.0) <= kUnitTolerance, file, where + " qx qy qz qw",
+          "expected a unit quaternion, norm is " + std::to_string(q.norm()));
+  StampedPose pose;
+  pose.timestamp = cols[0];
+  pose.time = v[0];
+  pose.T_W_C = MakeTransform({v[1], v[2], v[3]}, q);
+  return pose;
+}
+
+std::vector<std::string> SplitColumns(std::string line) {
+  for (char& c : line) {
+    if (c == ',' || c == '\t' || c == '\r') c = ' ';
+  }
+  std::istringstream ss(line);
+  std::vector<std::string> cols;
+  for (std::string col; ss >> col;) cols.push_back(col);
+  return cols;
+}
+
 }  // namespace
+
+Transform RoundTripTum(const Transform& T_W_C) {
+  return ParseColumns(SplitColumns(FormatTumLine("0", T_W_C)), "", "pose").T_W_C;
+}
 
 std::vector<StampedPose> ReadTumTrajectory(const fs::path& path) {
   std::ifstream in(path);
@@ -39,31 +70,14 @@ std::vector<StampedPose> ReadTumTrajectory(const fs::path& path) {
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
-    for (char& c : line) {
-      if (c == ',' || c == '\t' || c == '\r') c = ' ';
-    }
-    const size_t first = line.find_first_not_of(' ');
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream ss(line);
-    std::vector<std::string> cols;
-    for (std::string col; ss >> col;) cols.push_back(col);
+    const std::vector<std::string> cols = SplitColumns(line);
+    if (cols.empty() || cols[0][0] == '#') continue;
     const std::string where = "line " + std::to_string(line_no);
-    Require(cols.size() == kColumns.size(), path.string(), where,
-            "expected 8 columns 'timestamp tx ty tz qx qy qz qw', got " +
-                std::to_string(cols.size()));
-    std::array<double, 8> v{};
-    for (size_t i = 0; i < v.size(); ++i) v[i] = ParseNumber(cols[i], path.string(), where, kColumns[i]);
-    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
-    Require(std::abs(q.norm() - 1.0) <= kUnitTolerance, path.string(), where + " qx qy qz qw",
-            "expected a unit quaternion, norm is " + std::to_string(q.norm()));
-    Require(poses.empty() || v[0] > poses.back().time, path.string(), where + " timestamp",
-            "timestamps must increase strictly (" + cols[0] + " after " +
+    StampedPose pose = ParseColumns(cols, path.string(), where);
+    Require(poses.empty() || pose.time > poses.back().time, path.string(), where + " timestamp",
+            "timestamps must increase strictly (" + pose.timestamp + " after " +
                 (poses.empty() ? "" : poses.back().timestamp) + ")");
-    StampedPose pose;
-    pose.timestamp = cols[0];
-    pose.time = v[0];
-    pose.T_W_C = MakeTransform({v[1], v[2], v[3]}, q);
-    poses.push_back(pose);
+    poses.push_back(std::move(pose));
   }
   Require(!poses.empty(), path.string(), "", "trajectory has no poses");
   return poses;

@@ -25,6 +25,11 @@ std::vector<StampedPose> ReadTumTrajectory(const fs::path& path);
 // The TUM line of a pose: timestamp, position (6 decimals), quaternion (9 decimals, qw >= 0).
 std::string FormatTumLine(const std::string& timestamp, const Transform& T_W_C);
 
+// The pose as a flight stores it: FormatTumLine then parsed back (position to 6 decimals,
+// quaternion to 9, normalised). The explore loop flies these poses so that the offline chain,
+// which reads groundtruth.txt, sees exactly what the loop saw.
+Transform RoundTripTum(const Transform& T_W_C);
+
 // A timestamp as flights write it: seconds with 6 decimals.
 std::string FormatTimestamp(double seconds);
 

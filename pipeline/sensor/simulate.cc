@@ -44,6 +44,21 @@ void SimulateOptions::Check() const {
   if (segments < 3 || segments > 1024) throw UsageError("--segments", "expected 3..1024");
 }
 
+SensorFrame EncodeView(const render::RenderedView& view, const PinholeCamera& camera) {
+  SensorFrame out;
+  out.rgb = view.rgb;
+  out.depth = ImageU16(camera.width, camera.height);
+  out.labels = ImageU8(camera.width, camera.height);
+  out.instances = ImageU16(camera.width, camera.height);
+  for (size_t p = 0; p < out.depth.data.size(); ++p) {
+    const uint16_t d = io::EncodeDepth(view.depth.data[p], camera.depth_scale);
+    out.depth.data[p] = d;
+    out.labels.data[p] = d == 0 ? 0 : static_cast<uint8_t>(view.labels.data[p]);
+    out.instances.data[p] = d == 0 ? 0 : view.instances.data[p];
+  }
+  return out;
+}
+
 void Simulate(const SimulateOptions& options, app::StageContext& ctx) {
   const world::World world = world::LoadWorld(options.world);
   const auto poses = io::ReadTumTrajectory(options.trajectory);
@@ -65,23 +80,13 @@ void Simulate(const SimulateOptions& options, app::StageContext& ctx) {
   for (size_t i = 0; i < poses.size(); ++i) {
     const render::RenderedView view =
         renderer.Render(camera, poses[i].T_W_C, options.clip_near, options.clip_far);
-    ImageU16 depth(camera.width, camera.height);
-    ImageU8 labels(camera.width, camera.height);
-    for (size_t p = 0; p < depth.data.size(); ++p) {
-      depth.data[p] = io::EncodeDepth(view.depth.data[p], camera.depth_scale);
-      // Pixels without depth carry no label either: the two images describe one measurement.
-      labels.data[p] = depth.data[p] == 0 ? 0 : static_cast<uint8_t>(view.labels.data[p]);
-    }
-    ImageU16 instances = view.instances;
-    for (size_t p = 0; p < depth.data.size(); ++p) {
-      if (depth.data[p] == 0) instances.data[p] = 0;
-    }
+    const SensorFrame sensed = EncodeView(view, camera);
     io::FlightFrame frame;
     frame.timestamp = poses[i].timestamp;
     frame.time = poses[i].time;
     frame.T_W_C = poses[i].T_W_C;
     frame.iteration = static_cast<int>(i);
-    writer.AddFrame(frame, view.rgb, depth, &labels, &instances);
+    writer.AddFrame(frame, sensed.rgb, sensed.depth, &sensed.labels, &sensed.instances);
     frames.push_back(frame);
     progress.Tick();
   }
