@@ -1,0 +1,6 @@
+# Annotated clouds: back-projection, label-safe downsampling, binary PCD I/O, semexp-annotate.
+# PCD I/O is our own (see pcd_write.cc); PCL is only used by tests/cloud to check compatibility.
+add_library(semexp_cloud STATIC
+  annotate.cc backproject.cc block_file.cc downsample.cc pcd_read.cc pcd_write.cc)
+target_link_libraries(semexp_cloud PUBLIC semexp_app semexp_segmentation semexp_io)
+semexp_warnings(semexp_cloud)

@@ -1,0 +1,21 @@
+// semexp-annotate: annotated world-frame point clouds from depth, poses and segmentation
+// (DESIGN §3, schemas/cloud.md).
+#include "pipeline/app/stage.h"
+#include "pipeline/cloud/annotate.h"
+
+int main(int argc, char** argv) {
+  semexp::cloud::AnnotateOptions opts;
+  semexp::app::Stage stage("annotate",
+                           "Back-project each depth image into world-frame points with the "
+                           "segmentation's class, class colour and confidence (RUN/clouds/*.pcd).");
+  CLI::App& cli = stage.cli();
+  cli.add_option("--far", opts.far,
+                 "Depth beyond the camera's max_range: carve = keep with label 0 (fusion carves "
+                 "free space up to max range), drop = drop")
+      ->check(CLI::IsMember({"carve", "drop"}));
+  cli.add_option("--downsample", opts.downsample,
+                 "Label-safe voxel downsampling: voxel size in metres, 0 = off");
+  return stage.Main(
+      argc, argv, [&] { opts.Check(); },
+      [&](semexp::app::StageContext& ctx) { semexp::cloud::Annotate(opts, ctx); });
+}
