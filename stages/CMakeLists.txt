@@ -11,8 +11,9 @@ endfunction()
 semexp_stage(simulate semexp_sensor)
 semexp_stage(segment semexp_segmentation)
 semexp_stage(annotate semexp_cloud)
-semexp_stage(fuse semexp_map)
+semexp_stage(fuse semexp_fuse)
 semexp_stage(explore semexp_explore)
+semexp_stage(replay semexp_explore)
 
 # `semexp <stage> ...` dispatches to semexp-<stage>.
 add_executable(semexp semexp/main.cc)

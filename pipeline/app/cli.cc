@@ -90,6 +90,8 @@ nlohmann::json OptionsJson(const CLI::App& app) {
     if (opt->count() > 0) {
       const auto& results = opt->results();
       json[name] = results.size() == 1 ? nlohmann::json(results.front()) : nlohmann::json(results);
+    } else if (opt->get_default_str() == "[]") {
+      json[name] = nlohmann::json::array();  // an empty list option
     } else {
       json[name] = opt->get_default_str();
     }

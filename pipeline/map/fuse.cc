@@ -90,11 +90,12 @@ void Fuse(FuseOptions options, app::StageContext& ctx) {
   SemanticOcTree tree(options.integrator.resolution);
   Integrator integrator(tree, options.integrator);
   std::vector<VoxelUpdate> updates;
+  cloud::AnnotatedCloud cloud;  // reused: fresh memory per frame costs more than the read
   Progress progress("fuse", flight.frames.size(), ctx.progress);
   for (size_t i = 0; i < flight.frames.size(); ++i) {
     const io::FlightFrame& frame = flight.frames[i];
     const fs::path cloud_path = cloud::CloudPath(ctx.run_dir, frame.timestamp);
-    const cloud::AnnotatedCloud cloud = cloud::ReadCloud(cloud_path);
+    cloud::ReadCloud(cloud_path, cloud);
     updates.clear();
     try {
       integrator.Integrate(cloud, options.history ? &updates : nullptr);
