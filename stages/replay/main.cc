@@ -1,0 +1,16 @@
+// semexp-replay: planner decisions of an explored run re-run on the fused map states.
+#include "pipeline/app/stage.h"
+#include "pipeline/planner/replay.h"
+
+int main(int argc, char** argv) {
+  semexp::planner::ReplayOptions opts;
+  semexp::app::Stage stage("replay",
+                           "Re-run an explored run's planner on its re-fused map states: verify "
+                           "every decision, or score every candidate with all seven utilities.");
+  stage.cli()
+      .add_option("--mode", opts.mode, "verify | counterfactual")
+      ->check(CLI::IsMember({"verify", "counterfactual"}));
+  return stage.Main(
+      argc, argv, [&] { opts.Check(); },
+      [&](semexp::app::StageContext& ctx) { semexp::planner::Replay(opts, ctx); });
+}
