@@ -40,7 +40,7 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # Until the paper experiment lands (issue 5), `make paper` runs the demo: a short simulated flight
-# through the paper's house.
+# through the paper's house, mapped by the offline chain (segment, annotate, fuse).
 paper: demo
 
 DEMO_RUN ?= runs/demo
@@ -48,7 +48,11 @@ demo: build
 	@rm -rf $(DEMO_RUN)
 	$(BIN)/semexp-simulate --world data/worlds/paper_house.json \
 	  --trajectory data/trajectories/paper_house_demo.txt --run $(DEMO_RUN)
-	@echo "semexp: demo flight written to $(DEMO_RUN)/flight (records in $(DEMO_RUN)/run.db)"
+	$(BIN)/semexp-segment --run $(DEMO_RUN) --backend synthetic
+	$(BIN)/semexp-annotate --run $(DEMO_RUN)
+	$(BIN)/semexp-fuse --run $(DEMO_RUN) --fusion max >/dev/null
+	@echo "semexp: demo flight in $(DEMO_RUN)/flight, semantic map $(DEMO_RUN)/map/map.ot" \
+	  "(map_color.ot for octovis, map.bt for any OctoMap tool), records in $(DEMO_RUN)/run.db"
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')

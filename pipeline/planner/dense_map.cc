@@ -63,8 +63,8 @@ DenseMap::DenseMap(const map::SemanticOcTree& tree, const KeyBox& box) : box_(bo
     }
     for (int x = lo[0]; x <= hi[0]; ++x) {
       for (int y = lo[1]; y <= hi[1]; ++y) {
-        const size_t row = (static_cast<size_t>(x - box.min[0]) * dims_[1] + (y - box.min[1])) *
-                           dims_[2];
+        const size_t row =
+            (static_cast<size_t>(x - box.min[0]) * dims_[1] + (y - box.min[1])) * dims_[2];
         for (int z = lo[2]; z <= hi[2]; ++z) cells_[row + (z - box.min[2])] = cell;
       }
     }

@@ -32,7 +32,8 @@ double DistanceToRect(double u, double v, double tu, double tv) {
 
 void RaycastOptions::Check() const {
   if (!(spacing > 0 && spacing <= 0.7)) {
-    throw UsageError("--ray-spacing", "expected (0, 0.7] voxels: above 1/sqrt(2) rays can miss voxels");
+    throw UsageError("--ray-spacing",
+                     "expected (0, 0.7] voxels: above 1/sqrt(2) rays can miss voxels");
   }
   if (levels < 1 || levels > 8) throw UsageError("--ray-levels", "expected 1 to 8");
 }
@@ -138,8 +139,8 @@ void RaycastEvaluator::Visible(const View& view, VisibleSet& out) const {
     // The view's cell as OctoMap's coordToKey finds it; inside the copy since the view is in the
     // box.
     const double key = std::floor((1.0 / resolution_) * view.position_W[a]) + 32768.0;
-    q.origin_cell[a] = std::clamp(static_cast<int>(key) - static_cast<int>(box.min[a]), 0,
-                                  dims_[a] - 1);
+    q.origin_cell[a] =
+        std::clamp(static_cast<int>(key) - static_cast<int>(box.min[a]), 0, dims_[a] - 1);
     for (int i = 0; i < dims_[a]; ++i) {
       rel_[a][static_cast<size_t>(i)] = centre_W_[a][static_cast<size_t>(i)] - view.position_W[a];
     }
@@ -163,7 +164,8 @@ void RaycastEvaluator::Visible(const View& view, VisibleSet& out) const {
     uint64_t bits = hit_bits_[w];
     hit_bits_[w] = 0;
     while (bits != 0) {
-      const auto index = static_cast<ptrdiff_t>(w * 64 + static_cast<size_t>(std::countr_zero(bits)));
+      const auto index =
+          static_cast<ptrdiff_t>(w * 64 + static_cast<size_t>(std::countr_zero(bits)));
       bits &= bits - 1;
       while (index >= row_base + row) {
         row_base += row;
@@ -218,8 +220,8 @@ uint32_t RaycastEvaluator::NearestRay(const Query& q, const Eigen::Vector3d& w_W
   while (level + 1 < levels_.size() && levels_[level].t_end * levels_[level].t_end < d2) ++level;
   const Grid& grid = levels_[level];
   // Grid points sit at (j - n/2 + 1/2) δ: the nearest to u is floor(u / δ + n/2).
-  const int iu = std::clamp(static_cast<int>(std::floor(y / x / grid.delta + grid.n_u / 2)), 0,
-                            grid.n_u - 1);
+  const int iu =
+      std::clamp(static_cast<int>(std::floor(y / x / grid.delta + grid.n_u / 2)), 0, grid.n_u - 1);
   const int iv = std::clamp(static_cast<int>(std::floor(w_W.z() / x / grid.delta + grid.n_v / 2)),
                             0, grid.n_v - 1);
   return grid.first_id + static_cast<uint32_t>(iv * grid.n_u + iu);

@@ -11,8 +11,8 @@ namespace semexp::planner {
 namespace {
 
 constexpr std::array<const char*, kNumUtilities> kNames = {
-    "volumetric", "pure_entropy", "average_entropy", "occlusion_aware",
-    "unobserved_voxels", "svv", "svoi"};
+    "volumetric", "pure_entropy", "average_entropy", "occlusion_aware", "unobserved_voxels",
+    "svv",        "svoi"};
 
 std::string KnownNames() {
   std::string list;
@@ -22,14 +22,14 @@ std::string KnownNames() {
 
 // The per-view sums every utility is a function of (one pass over the visible set).
 struct Sums {
-  double visible = 0;            // |visible|
-  double unknown = 0;            // Σ 1[unknown]
-  double entropy = 0;            // Σ H
-  double vis_entropy = 0;        // Σ P_vis · H
-  double vis = 0;                // Σ P_vis (seed-code occlusion_aware: H fixed at ln 2)
-  double vis_unknown = 0;        // Σ P_vis · 1[unknown]
-  double low_confidence = 0;     // Σ 1[labelled, occupied, conf < threshold]
-  double under_visited = 0;      // Σ 1[occupied, label ∈ S, visits < threshold]
+  double visible = 0;         // |visible|
+  double unknown = 0;         // Σ 1[unknown]
+  double entropy = 0;         // Σ H
+  double vis_entropy = 0;     // Σ P_vis · H
+  double vis = 0;             // Σ P_vis (seed-code occlusion_aware: H fixed at ln 2)
+  double vis_unknown = 0;     // Σ P_vis · 1[unknown]
+  double low_confidence = 0;  // Σ 1[labelled, occupied, conf < threshold]
+  double under_visited = 0;   // Σ 1[occupied, label ∈ S, visits < threshold]
 };
 
 Sums Accumulate(const VisibleSet& visible, const UtilityParams& params) {
@@ -102,8 +102,8 @@ std::optional<Utility> ParseUtility(const std::string& name) {
 Utility UtilityFromName(const std::string& name) {
   const std::optional<Utility> utility = ParseUtility(name);
   if (!utility) {
-    throw UsageError("--utility", "unknown utility '" + name + "'; expected one of " +
-                                      KnownNames());
+    throw UsageError("--utility",
+                     "unknown utility '" + name + "'; expected one of " + KnownNames());
   }
   return *utility;
 }
@@ -136,9 +136,8 @@ UtilityParams MakeUtilityParams(const std::string& utility_name,
                        "--interest instead");
     }
     if (!labels.Find("person")) {
-      throw UsageError("--utility",
-                       "svoi_person needs class 'person', which label set '" + labels.name() +
-                           "' lacks");
+      throw UsageError("--utility", "svoi_person needs class 'person', which label set '" +
+                                        labels.name() + "' lacks");
     }
     names = {"person"};
   }
@@ -173,8 +172,8 @@ std::array<double, kNumUtilities> AllGains(const VisibleSet& visible, const Util
   const Sums sums = Accumulate(visible, params);
   std::array<double, kNumUtilities> gains{};
   for (int i = 0; i < kNumUtilities; ++i) {
-    gains[static_cast<size_t>(i)] = FromSums(static_cast<Utility>(i), sums, params,
-                                             resolution * resolution * resolution);
+    gains[static_cast<size_t>(i)] =
+        FromSums(static_cast<Utility>(i), sums, params, resolution * resolution * resolution);
   }
   return gains;
 }

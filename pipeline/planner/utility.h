@@ -33,10 +33,10 @@ const char* UtilityName(Utility utility);  // the canonical name; kSvoi → "svo
 
 // Utility parameters (defaults = the paper and the authors' configuration).
 struct UtilityParams {
-  double alpha = 0.3;                 // weight of the visible unknown voxels (SVV, SVOI)
-  double beta = 0.7;                  // weight of the semantic voxels (SVV, SVOI)
-  double confidence_threshold = 0.7;  // SVV counts labelled occupied voxels below this
-  int visits_threshold = 3;           // SVOI counts interest voxels visited fewer times
+  double alpha = 0.3;                    // weight of the visible unknown voxels (SVV, SVOI)
+  double beta = 0.7;                     // weight of the semantic voxels (SVV, SVOI)
+  double confidence_threshold = 0.7;     // SVV counts labelled occupied voxels below this
+  int visits_threshold = 3;              // SVOI counts interest voxels visited fewer times
   std::vector<uint8_t> interest_labels;  // SVOI's S as voxel labels (class id + 1), sorted;
                                          // empty = every labelled voxel
   double lambda = 0;       // branch discount exp(-λ·path length); 0 as the authors ran it

@@ -8,8 +8,10 @@
 namespace semexp::planner {
 
 void ViewModel::Check() const {
-  if (!(hfov_deg > 0 && hfov_deg < 180)) throw UsageError("--hfov", "expected (0, 180) degrees");
-  if (!(vfov_deg > 0 && vfov_deg < 180)) throw UsageError("--vfov", "expected (0, 180) degrees");
+  if (!(hfov_deg > 0 && hfov_deg < 180))
+    throw UsageError("--hfov-view", "expected (0, 180) degrees");
+  if (!(vfov_deg > 0 && vfov_deg < 180))
+    throw UsageError("--vfov-view", "expected (0, 180) degrees");
   if (!(range > 0 && std::isfinite(range))) throw UsageError("--gain-range", "expected > 0 m");
   if (!(plane_margin >= 0 && std::isfinite(plane_margin))) {
     throw UsageError("--plane-margin", "expected >= 0 m");

@@ -60,11 +60,11 @@ enum class VoxelState : uint8_t { kUnknown, kFree, kOccupied };
 struct VisibleVoxel {
   octomap::OcTreeKey key;
   VoxelState state = VoxelState::kUnknown;
-  float p_occ = 0.5F;      // occupancy probability; 0.5 when unknown
-  uint8_t label = 0;       // class id + 1; 0 = unlabelled (always 0 when unknown)
+  float p_occ = 0.5F;  // occupancy probability; 0.5 when unknown
+  uint8_t label = 0;   // class id + 1; 0 = unlabelled (always 0 when unknown)
   float confidence = 0;
   uint16_t visits = 0;
-  float p_vis = 1;         // Π (1 - P_occ) over the voxels before it on its ray (unknown: 0.5)
+  float p_vis = 1;  // Π (1 - P_occ) over the voxels before it on its ray (unknown: 0.5)
 };
 
 // The voxels a view sees: deduplicated, sorted by key (lexicographic in key[0], key[1], key[2]).

@@ -25,8 +25,7 @@ const char* EvaluatorName(Evaluator evaluator) {
 }
 
 Visibility::Visibility(const map::SemanticOcTree& tree, const world::Aabb& bounds_W,
-                       const ViewModel& model, Evaluator evaluator,
-                       const RaycastOptions& raycast)
+                       const ViewModel& model, Evaluator evaluator, const RaycastOptions& raycast)
     : tree_(tree), bounds_W_(bounds_W), model_(model), evaluator_(evaluator) {
   model.Check();
   if (evaluator == Evaluator::kRaycast) {

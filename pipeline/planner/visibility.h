@@ -23,8 +23,8 @@ const char* EvaluatorName(Evaluator evaluator);
 // must outlive it and not change while it is used). Not thread-safe (see RaycastEvaluator).
 class Visibility {
  public:
-  Visibility(const map::SemanticOcTree& tree, const world::Aabb& bounds_W,
-             const ViewModel& model, Evaluator evaluator, const RaycastOptions& raycast = {});
+  Visibility(const map::SemanticOcTree& tree, const world::Aabb& bounds_W, const ViewModel& model,
+             Evaluator evaluator, const RaycastOptions& raycast = {});
 
   VisibleSet Visible(const View& view) const;
   Evaluator evaluator() const { return evaluator_; }

@@ -84,7 +84,6 @@ TEST_P(AgreementTest, SameBestViewOfRandomCandidateSets) {
     total += agree[u];
   }
   EXPECT_GE(total, kSets * kNumUtilities * 95 / 100);
-  printf("DBG total %d median %f\n", total, 0.0);for (int u = 0; u < kNumUtilities; ++u) printf("DBG %d\n", agree[u]);
   std::nth_element(volumetric_error.begin(),
                    volumetric_error.begin() + static_cast<ptrdiff_t>(volumetric_error.size() / 2),
                    volumetric_error.end());

@@ -31,8 +31,8 @@ View FromVoxel0(double yaw = 0) { return View{Centre(0), yaw}; }
 
 class GainsTest : public ::testing::TestWithParam<test::EvaluatorCase> {
  protected:
-  VisibleSet Visible(const map::SemanticOcTree& tree, const world::Aabb& bounds,
-                     const View& view, const ViewModel& model = ViewModel{}) const {
+  VisibleSet Visible(const map::SemanticOcTree& tree, const world::Aabb& bounds, const View& view,
+                     const ViewModel& model = ViewModel{}) const {
     return See(GetParam(), tree, bounds, model, view);
   }
 };
@@ -58,8 +58,8 @@ TEST_P(GainsTest, CorridorVisibleSetStopsAtTheFirstOccupiedVoxel) {
   const double expected_p_vis[] = {0.6, 0.36, 0.18, 0.09};
   for (int i = 0; i < 4; ++i) {
     const VisibleVoxel& v = visible.voxels[static_cast<size_t>(i)];
-    EXPECT_EQ(v.key, tree.coordToKey(octomap::point3d(static_cast<float>(Centre(i + 1).x()),
-                                                      0.25F, 0.25F)));
+    EXPECT_EQ(v.key, tree.coordToKey(
+                         octomap::point3d(static_cast<float>(Centre(i + 1).x()), 0.25F, 0.25F)));
     EXPECT_EQ(v.state, expected_state[i]) << i;
     EXPECT_NEAR(v.p_vis, expected_p_vis[i], 1e-6) << i;
   }
@@ -81,11 +81,12 @@ TEST_P(GainsTest, CorridorGainsOfEveryUtility) {
   EXPECT_NEAR(at(Utility::kAverageEntropy), (kH04 + 2 * kLn2 + kH07) / 4 * kRes3, 1e-7);
   EXPECT_NEAR(at(Utility::kOcclusionAware),
               (0.6 * kH04 + 0.36 * kLn2 + 0.18 * kLn2 + 0.09 * kH07) * kRes3, 1e-7);  // 0.10414
-  EXPECT_NEAR(at(Utility::kUnobservedVoxels), (0.36 + 0.18) * kRes3, 1e-7);          // 0.0675
+  EXPECT_NEAR(at(Utility::kUnobservedVoxels), (0.36 + 0.18) * kRes3, 1e-7);           // 0.0675
   EXPECT_NEAR(at(Utility::kSvv), (0.3 * 2 + 0.7 * 1) * kRes3, 1e-9);                  // 0.1625
   EXPECT_NEAR(at(Utility::kSvoi), (0.3 * 2 + 0.7 * 1) * kRes3, 1e-9);                 // S = all
   for (int u = 0; u < kNumUtilities; ++u) {
-    EXPECT_DOUBLE_EQ(Gain(static_cast<Utility>(u), visible, params, kRes), g[static_cast<size_t>(u)]);
+    EXPECT_DOUBLE_EQ(Gain(static_cast<Utility>(u), visible, params, kRes),
+                     g[static_cast<size_t>(u)]);
   }
 
   params.interest_labels = {kPerson};
@@ -117,7 +118,7 @@ TEST_P(GainsTest, CorridorGainsOfTheSeedCodeVariants) {
   // Unobserved voxels × ln 2.
   EXPECT_NEAR(at(Utility::kUnobservedVoxels), (0.36 + 0.18) * kLn2 * kRes3, 1e-7);
   // SVV and SVOI divided by the 4 visible voxels.
-  EXPECT_NEAR(at(Utility::kSvv), 1.3 / 4 * kRes3, 1e-9);   // 0.040625
+  EXPECT_NEAR(at(Utility::kSvv), 1.3 / 4 * kRes3, 1e-9);  // 0.040625
   EXPECT_NEAR(at(Utility::kSvoi), 1.3 / 4 * kRes3, 1e-9);
 }
 
@@ -149,7 +150,7 @@ TEST_P(GainsTest, UnknownAndFreeNeverBlock) {
   map::SemanticOcTree tree(kRes);  // all unknown but voxel 3, free
   Put(tree, Centre(3), 0.2);
   const VisibleSet visible = Visible(tree, CorridorX(), FromVoxel0());
-  ASSERT_EQ(visible.size(), 5U);  // voxels 1..5
+  ASSERT_EQ(visible.size(), 5U);                                  // voxels 1..5
   const double expected_p_vis[] = {0.5, 0.25, 0.125, 0.1, 0.05};  // 0.125 · 0.8 at voxel 4
   for (size_t i = 0; i < 5; ++i) EXPECT_NEAR(visible.voxels[i].p_vis, expected_p_vis[i], 1e-6);
   UtilityParams params;
@@ -171,12 +172,12 @@ struct Occupant {
 
 TEST_P(GainsTest, LowConfidenceAndVisitThresholds) {
   const Occupant cases[] = {
-      {0.7, kChair, 0.69F, 2, 1, 1},   // below both thresholds
-      {0.7, kChair, 0.70F, 3, 0, 0},   // at the thresholds: not below
-      {0.7, kChair, 0.90F, 0, 0, 1},   // confident but never visited
-      {0.7, kChair, 0.20F, 7, 1, 0},   // visited often, unsure
-      {0.7, 0, 0.10F, 0, 0, 0},        // occupied but unlabelled
-      {0.4, kChair, 0.10F, 0, 0, 0},   // labelled but free (carved since)
+      {0.7, kChair, 0.69F, 2, 1, 1},  // below both thresholds
+      {0.7, kChair, 0.70F, 3, 0, 0},  // at the thresholds: not below
+      {0.7, kChair, 0.90F, 0, 0, 1},  // confident but never visited
+      {0.7, kChair, 0.20F, 7, 1, 0},  // visited often, unsure
+      {0.7, 0, 0.10F, 0, 0, 0},       // occupied but unlabelled
+      {0.4, kChair, 0.10F, 0, 0, 0},  // labelled but free (carved since)
   };
   for (const Occupant& c : cases) {
     map::SemanticOcTree tree(kRes);
@@ -202,8 +203,8 @@ TEST_P(GainsTest, LowConfidenceAndVisitThresholds) {
 
 TEST_P(GainsTest, NothingVisibleGivesZeroEverywhereWithoutDividingByZero) {
   const map::SemanticOcTree tree = Corridor();
-  for (const View& view : {FromVoxel0(std::numbers::pi),           // looking away
-                           View{Centre(2, 3), 0},                   // outside the box
+  for (const View& view : {FromVoxel0(std::numbers::pi),              // looking away
+                           View{Centre(2, 3), 0},                     // outside the box
                            View{Centre(0), std::numbers::pi / 2}}) {  // looking sideways
     const VisibleSet visible = Visible(tree, CorridorX(), view);
     EXPECT_EQ(visible.size(), 0U);

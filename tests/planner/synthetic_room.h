@@ -41,11 +41,11 @@ inline std::vector<Block> RoomBlocks() {
   constexpr uint8_t kWall = 1, kFloor = 4, kCeiling = 6, kTable = 16, kShelf = 25, kPerson = 13,
                     kChair = 20;
   return {
-      {{0, 0, 0}, {0.15, 6, 2.5}, kWall},       {{5.85, 0, 0}, {6, 6, 2.5}, kWall},
-      {{0, 0, 0}, {6, 0.15, 2.5}, kWall},       {{0, 5.85, 0}, {6, 6, 2.5}, kWall},
-      {{0, 0, 0}, {6, 6, 0.15}, kFloor},        {{0, 0, 2.35}, {6, 6, 2.5}, kCeiling},
-      {{2.9, 2.5, 0}, {3.05, 6, 2.5}, kWall},   {{1.5, 1.5, 0}, {2.5, 2.3, 0.8}, kTable},
-      {{4.6, 0.5, 0}, {5.0, 2.0, 2.0}, kShelf}, {{1.2, 4.2, 0}, {1.6, 4.6, 1.8}, kPerson},
+      {{0, 0, 0}, {0.15, 6, 2.5}, kWall},        {{5.85, 0, 0}, {6, 6, 2.5}, kWall},
+      {{0, 0, 0}, {6, 0.15, 2.5}, kWall},        {{0, 5.85, 0}, {6, 6, 2.5}, kWall},
+      {{0, 0, 0}, {6, 6, 0.15}, kFloor},         {{0, 0, 2.35}, {6, 6, 2.5}, kCeiling},
+      {{2.9, 2.5, 0}, {3.05, 6, 2.5}, kWall},    {{1.5, 1.5, 0}, {2.5, 2.3, 0.8}, kTable},
+      {{4.6, 0.5, 0}, {5.0, 2.0, 2.0}, kShelf},  {{1.2, 4.2, 0}, {1.6, 4.6, 1.8}, kPerson},
       {{4.3, 4.0, 0}, {4.7, 4.4, 1.7}, kPerson}, {{4.0, 2.5, 0}, {4.5, 3.0, 0.9}, kChair},
   };
 }
@@ -67,8 +67,8 @@ inline map::SemanticOcTree MakeRoom(uint32_t seed = 7) {
     Eigen::Vector3d origin;
     double yaw_from_deg, yaw_to_deg;
   };
-  const Scan scans[] = {{{1.0, 1.0, 1.2}, 0, 90}, {{4.0, 3.5, 1.5}, 90, 200},
-                        {{1.0, 3.0, 1.0}, -30, 40}};
+  const Scan scans[] = {
+      {{1.0, 1.0, 1.2}, 0, 90}, {{4.0, 3.5, 1.5}, 90, 200}, {{1.0, 3.0, 1.0}, -30, 40}};
   const double deg = std::numbers::pi / 180;
   for (const Scan& scan : scans) {
     for (double az = scan.yaw_from_deg; az <= scan.yaw_to_deg; az += 1.0) {
@@ -81,9 +81,9 @@ inline map::SemanticOcTree MakeRoom(uint32_t seed = 7) {
         for (double t = 0.02; t <= 5.0; t += 0.02) {
           const Eigen::Vector3d p = scan.origin + t * d;
           if (HitBlock(blocks, p) != nullptr) {
-            tree.insertRay(origin, octomap::point3d(static_cast<float>(p.x()),
-                                                    static_cast<float>(p.y()),
-                                                    static_cast<float>(p.z())));
+            tree.insertRay(origin,
+                           octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                            static_cast<float>(p.z())));
             hit = true;
             break;
           }

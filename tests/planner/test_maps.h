@@ -34,9 +34,8 @@ inline world::Aabb Box(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
 // node is the voxel itself.
 inline void Put(map::SemanticOcTree& tree, const Eigen::Vector3d& p_W, double p_occ,
                 uint8_t label = 0, float confidence = 0, uint16_t visits = 0) {
-  const octomap::OcTreeKey key =
-      tree.coordToKey(octomap::point3d(static_cast<float>(p_W.x()), static_cast<float>(p_W.y()),
-                                       static_cast<float>(p_W.z())));
+  const octomap::OcTreeKey key = tree.coordToKey(octomap::point3d(
+      static_cast<float>(p_W.x()), static_cast<float>(p_W.y()), static_cast<float>(p_W.z())));
   map::SemanticOcTreeNode* node =
       tree.setNodeValue(key, octomap::logodds(p_occ), /*lazy_eval=*/true);
   node->label = label;

@@ -45,8 +45,7 @@ TEST(ParseUtility, UnknownNameIsAUsageErrorNamingTheOption) {
   EXPECT_NE(e.message().find("'entropy'"), std::string::npos);
   EXPECT_NE(e.message().find("svoi_person"), std::string::npos);  // lists the known names
   EXPECT_EQ(e.code(), ExitCode::kUsage);
-  EXPECT_EQ(UsageErrorOf([] { MakeUtilityParams("entropy", {}, Ade20k()); }).field(),
-            "--utility");
+  EXPECT_EQ(UsageErrorOf([] { MakeUtilityParams("entropy", {}, Ade20k()); }).field(), "--utility");
 }
 
 TEST(MakeUtilityParams, InterestClassesByName) {
@@ -67,13 +66,14 @@ TEST(MakeUtilityParams, InterestClassesByName) {
 
 TEST(MakeUtilityParams, UnknownClassIsAUsageErrorNamingTheOption) {
   const LabelSet labels = Ade20k();
-  const UsageError e = UsageErrorOf([&] { MakeUtilityParams("svoi", {"person", "unicorn"}, labels); });
+  const UsageError e = UsageErrorOf([&] {
+    MakeUtilityParams("svoi", {"person", "unicorn"}, labels);
+  });
   EXPECT_EQ(e.field(), "--interest");
   EXPECT_NE(e.message().find("unknown class 'unicorn'"), std::string::npos);
   EXPECT_NE(e.message().find("ade20k150"), std::string::npos);
-  EXPECT_EQ(
-      UsageErrorOf([&] { MakeUtilityParams("svoi_person", {"chair"}, labels); }).field(),
-      "--interest");
+  EXPECT_EQ(UsageErrorOf([&] { MakeUtilityParams("svoi_person", {"chair"}, labels); }).field(),
+            "--interest");
 }
 
 TEST(UtilityParams, CheckNamesTheOption) {

@@ -20,9 +20,9 @@ TEST(Frustum, SidePlanesRangeAndYaw) {
   const ViewModel model;  // 60° x 45°, 5 m
   const Frustum ahead(model, View{Eigen::Vector3d::Zero(), 0});
   EXPECT_TRUE(ahead.Contains({1, 0, 0}));
-  EXPECT_TRUE(ahead.Contains({5, 0, 0}));       // range inclusive
+  EXPECT_TRUE(ahead.Contains({5, 0, 0}));  // range inclusive
   EXPECT_FALSE(ahead.Contains({5.01, 0, 0}));
-  EXPECT_FALSE(ahead.Contains({0, 0, 0}));      // the view point itself: no direction
+  EXPECT_FALSE(ahead.Contains({0, 0, 0}));  // the view point itself: no direction
   EXPECT_FALSE(ahead.Contains({-1, 0, 0}));
   const double t30 = std::tan(std::numbers::pi / 6);
   const double t22 = std::tan(std::numbers::pi / 8);
@@ -46,7 +46,7 @@ TEST(ViewModel, CheckNamesTheOption) {
     model.Check();
     FAIL();
   } catch (const UsageError& e) {
-    EXPECT_EQ(e.field(), "--hfov");
+    EXPECT_EQ(e.field(), "--hfov-view");
   }
   model = ViewModel{};
   model.range = 0;

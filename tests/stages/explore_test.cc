@@ -1,0 +1,190 @@
+// semexp-explore and semexp-replay end to end: determinism, the offline chain reproducing the
+// loop's map, replay, bad input, and the paper's house with every utility.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <memory>
+
+#include "pipeline/core/fs.h"
+#include "pipeline/db/database.h"
+#include "pipeline/map/map_io.h"
+#include "pipeline/metrics/voxel_counts.h"
+#include "pipeline/world/world.h"
+#include "tests/support/run_command.h"
+
+namespace semexp {
+namespace {
+
+using testing::CommandResult;
+using testing::CountLines;
+using testing::ReadText;
+using testing::RunStage;
+using testing::TempDir;
+using testing::WriteText;
+
+std::string World(const std::string& name) {
+  return std::string(SEMEXP_SOURCE_DIR) + "/data/worlds/" + name + ".json";
+}
+
+// Small and fast: the simple room, 8 iterations, 160 x 120 images.
+std::string SmallArgs(const fs::path& run, int seed = 1) {
+  return "--quiet --world " + World("simple_room") + " --iterations 8 --width 160 --height 120" +
+         " --seed " + std::to_string(seed) + " --run " + run.string();
+}
+
+// The planner log without its wall-clock column.
+std::string PlannerLog(const fs::path& run) {
+  db::Database database = db::Database::Open(run / "run.db");
+  std::string log;
+  auto it = database.Prepare(
+      "SELECT iteration, x, y, z, yaw, gain, tree_size, path_length, utility,"
+      " coalesce(termination_reason, '') FROM iterations ORDER BY iteration");
+  while (it.Step()) {
+    for (int c = 0; c < 10; ++c) log += (c == 8 || c == 9 ? it.Text(c) : std::to_string(it.Double(c))) + " ";
+    log += "\n";
+  }
+  auto cand = database.Prepare(
+      "SELECT iteration, node, coalesce(parent, -1), x, y, z, yaw, gain, branch_gain, chosen"
+      " FROM candidates ORDER BY iteration, node");
+  while (cand.Step()) {
+    for (int c = 0; c < 10; ++c) log += std::to_string(cand.Double(c)) + " ";
+    log += "\n";
+  }
+  return log;
+}
+
+int64_t Count(const fs::path& run, const std::string& sql) {
+  db::Database database = db::Database::Open(run / "run.db");
+  auto q = database.Prepare(sql);
+  EXPECT_TRUE(q.Step());
+  return q.Int64(0);
+}
+
+TEST(Explore, SameSeedSameFlightAndLogOtherSeedOtherFlight) {
+  TempDir dir;
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(dir / "a")).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(dir / "b")).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(dir / "c", 2)).exit_code, 0);
+  const std::string gt_a = ReadText(dir / "a" / "flight" / "groundtruth.txt");
+  EXPECT_EQ(gt_a, ReadText(dir / "b" / "flight" / "groundtruth.txt"));
+  EXPECT_NE(gt_a, ReadText(dir / "c" / "flight" / "groundtruth.txt"));
+  EXPECT_EQ(PlannerLog(dir / "a"), PlannerLog(dir / "b"));
+  EXPECT_EQ(Sha256File(dir / "a" / "map" / "explore_final.ot"),
+            Sha256File(dir / "b" / "map" / "explore_final.ot"));
+  EXPECT_EQ(Count(dir / "a", "SELECT count(*) FROM iterations"), 8);
+  EXPECT_EQ(Count(dir / "a", "SELECT count(*) FROM frames"), 12 + 8);  // take-off turn + 1 per iteration
+}
+
+TEST(Explore, OfflineChainReproducesTheLoopsMapAndReplayVerifies) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(run)).exit_code, 0);
+  const std::string quiet = "--quiet --run " + run.string();
+  ASSERT_EQ(RunStage("semexp-segment", quiet).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-annotate", quiet).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-fuse", quiet).exit_code, 0);
+  EXPECT_EQ(Sha256File(run / "map" / "map.ot"), Sha256File(run / "map" / "explore_final.ot"));
+
+  const CommandResult verify = RunStage("semexp-replay", quiet + " --mode verify");
+  EXPECT_EQ(verify.exit_code, 0) << verify.err;
+  const CommandResult cf = RunStage("semexp-replay", quiet + " --mode counterfactual");
+  ASSERT_EQ(cf.exit_code, 0) << cf.err;
+  EXPECT_EQ(Count(run, "SELECT count(DISTINCT utility) FROM candidate_scores"), 7);
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM candidate_scores"),
+            7 * Count(run, "SELECT count(*) FROM candidates"));
+  // One chosen candidate per iteration and utility; for the run's own utility it is the
+  // candidate the run chose.
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM candidate_scores WHERE chosen = 1"), 7 * 8);
+  EXPECT_EQ(Count(run,
+                  "SELECT count(*) FROM candidate_scores s JOIN candidates c USING (iteration, node)"
+                  " WHERE s.utility = 'volumetric' AND s.chosen = 1 AND c.chosen = 1"),
+            8);
+
+  // A tampered decision is found and named.
+  {
+    db::Database database = db::Database::Open(run / "run.db");
+    database.Exec("UPDATE iterations SET x = x + 0.01 WHERE iteration = 5");
+  }
+  const CommandResult bad = RunStage("semexp-replay", quiet + " --mode verify");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("iteration 5: decision differs"), std::string::npos) << bad.err;
+}
+
+TEST(Explore, BadInputIsRefusedBeforeAnyWork) {
+  TempDir dir;
+  const std::string base = "--quiet --world " + World("simple_room") + " --iterations 2 --run ";
+  CommandResult r = RunStage("semexp-explore", base + (dir / "a").string() + " --utility curiosity");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--utility: unknown utility 'curiosity'"), std::string::npos) << r.err;
+  r = RunStage("semexp-explore", base + (dir / "b").string() + " --utility svoi --interest person,unicorn");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unicorn"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "b" / "flight"));
+
+  std::string world = ReadText(World("simple_room"));
+  const std::string start = world.substr(world.find("\"start\""));
+  const std::string position = start.substr(0, start.find(']') + 1);
+  auto with_start = [&](const std::string& replacement) {
+    std::string w = world;
+    w.replace(w.find(position), position.size(), replacement);
+    return w;
+  };
+  WriteText(dir / "outside.json", with_start("\"start\": {\"position\": [9, 9, 1.2]"));
+  r = RunStage("semexp-explore", "--quiet --world " + (dir / "outside.json").string() + " --run " + (dir / "c").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(CountLines(r.err), 1);
+  EXPECT_NE(r.err.find("start.position: the start lies outside bounds"), std::string::npos) << r.err;
+  // Inside the table of simple_room.
+  const world::World room = world::LoadWorld(World("simple_room"));
+  const Eigen::Vector3d table = room.objects.back().parts.front().T_W_P.translation();
+  WriteText(dir / "inside.json", with_start("\"start\": {\"position\": [" + std::to_string(table.x()) + ", " +
+                                            std::to_string(table.y()) + ", " + std::to_string(table.z()) + "]"));
+  r = RunStage("semexp-explore", "--quiet --world " + (dir / "inside.json").string() + " --run " + (dir / "d").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("start.position: the start lies inside object"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "d" / "flight"));
+}
+
+double Coverage(const fs::path& run, const std::string& world_name) {
+  const auto tree = map::ReadSemanticTree(run / "map" / "explore_final.ot");
+  return metrics::CountVoxels(*tree, world::LoadWorld(World(world_name)).bounds).coverage();
+}
+
+// The paper's experiment with the defaults: 120 iterations of every utility.
+class PaperHouse : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PaperHouse, CompletesTheExperiment) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  const CommandResult r = RunStage("semexp-explore", "--quiet --world " + World("paper_house") +
+                                                         " --utility " + GetParam() + " --run " + run.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Count(run, "SELECT max(iteration) FROM iterations"), 120);
+  const double coverage = Coverage(run, "paper_house");
+  std::printf("[ %s ] coverage %.3f after 120 iterations\n", GetParam(), coverage);
+  if (std::string(GetParam()) == "volumetric") {
+    EXPECT_GE(coverage, 0.85);
+  }
+  EXPECT_GT(coverage, 0.3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Utilities, PaperHouse,
+                         ::testing::Values("volumetric", "pure_entropy", "average_entropy",
+                                           "occlusion_aware", "unobserved_voxels", "svv", "svoi",
+                                           "svoi_person"));
+
+TEST(Explore, AnUntunedHouseIsExploredToo) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  const CommandResult r = RunStage("semexp-explore", "--quiet --world " + World("office_house") +
+                                                         " --iterations 60 --run " + run.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Count(run, "SELECT max(iteration) FROM iterations"), 60);
+  const double coverage = Coverage(run, "office_house");
+  std::printf("[ office_house ] coverage %.3f after 60 iterations\n", coverage);
+  EXPECT_GE(coverage, 0.5);
+  EXPECT_GT(Count(run, "SELECT count(DISTINCT round(x, 0) || ',' || round(y, 0)) FROM iterations"), 10);
+}
+
+}  // namespace
+}  // namespace semexp
