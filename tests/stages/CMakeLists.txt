@@ -9,7 +9,7 @@ endforeach()
 set(SEMEXP_STAGE_TEST_LIBS_annotate semexp_cloud)
 set(SEMEXP_STAGE_TEST_LIBS_fuse semexp_world semexp_segmentation
     semexp_map)
-set(SEMEXP_STAGE_TEST_LIBS_explore semexp_world semexp_metrics)
+set(SEMEXP_STAGE_TEST_LIBS_explore semexp_world semexp_metrics semexp_planner)
 foreach(stage simulate segment annotate fuse explore)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_test.cc)
     semexp_test(test_stage_${stage} SOURCES ${stage}_test.cc

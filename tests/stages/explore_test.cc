@@ -6,9 +6,13 @@
 #include <memory>
 
 #include "pipeline/core/fs.h"
+#include "pipeline/core/labels.h"
 #include "pipeline/db/database.h"
 #include "pipeline/map/map_io.h"
 #include "pipeline/metrics/voxel_counts.h"
+#include "pipeline/planner/exhaustive.h"
+#include "pipeline/planner/utility.h"
+#include "pipeline/planner/visibility.h"
 #include "pipeline/world/world.h"
 #include "tests/support/run_command.h"
 
@@ -184,6 +188,65 @@ TEST(Explore, AnUntunedHouseIsExploredToo) {
   std::printf("[ office_house ] coverage %.3f after 60 iterations\n", coverage);
   EXPECT_GE(coverage, 0.5);
   EXPECT_GT(Count(run, "SELECT count(DISTINCT round(x, 0) || ',' || round(y, 0)) FROM iterations"), 10);
+}
+
+}  // namespace
+}  // namespace semexp
+
+namespace semexp {
+namespace {
+
+// Exhaustive (nbvplanner's) and raycast (ours) pick the same best view of the candidate sets the
+// planner recorded on paper-house map states (the map after iteration k, the candidates of k+1).
+TEST(Explore, EvaluatorsAgreeOnRecordedPaperHouseStates) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  ASSERT_EQ(RunStage("semexp-explore", "--quiet --world " + World("paper_house") +
+                                           " --iterations 24 --run " + run.string())
+                .exit_code,
+            0);
+  const std::string quiet = "--quiet --run " + run.string();
+  ASSERT_EQ(RunStage("semexp-segment", quiet).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-annotate", quiet).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-fuse", quiet + " --snapshot-every 4").exit_code, 0);
+  const world::World house = world::LoadWorld(World("paper_house"));
+  const LabelSet labels = LabelSet::LoadNamed("ade20k150");
+  db::Database database = db::Database::Open(run / "run.db");
+  int agree = 0;
+  int total = 0;
+  for (int k = 4; k < 24; k += 4) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "iter_%04d.ot", k);
+    const auto tree = map::ReadSemanticTree(run / "map" / "snapshots" / name);
+    std::vector<planner::View> views;
+    auto q = database.Prepare("SELECT x, y, z, yaw FROM candidates WHERE iteration = ? AND node > 0");
+    q.BindAll(k + 1);
+    while (q.Step()) views.push_back({{q.Double(0), q.Double(1), q.Double(2)}, q.Double(3)});
+    ASSERT_GE(views.size(), 10U);
+    const planner::Visibility raycast(*tree, house.bounds, planner::ViewModel{},
+                                      planner::Evaluator::kRaycast);
+    std::vector<planner::VisibleSet> exhaustive;
+    std::vector<planner::VisibleSet> fast;
+    for (const auto& v : views) {
+      exhaustive.push_back(planner::VisibleExhaustive(*tree, house.bounds, planner::ViewModel{}, v));
+      fast.push_back(raycast.Visible(v));
+    }
+    for (const char* name_u : {"volumetric", "pure_entropy", "svv", "svoi", "unobserved_voxels"}) {
+      const planner::UtilityParams params = planner::MakeUtilityParams(name_u, {}, labels);
+      const planner::Utility u = planner::UtilityFromName(name_u);
+      size_t best_e = 0;
+      size_t best_r = 0;
+      for (size_t i = 0; i < views.size(); ++i) {
+        const double res = tree->getResolution();
+        if (planner::Gain(u, exhaustive[i], params, res) > planner::Gain(u, exhaustive[best_e], params, res)) best_e = i;
+        if (planner::Gain(u, fast[i], params, res) > planner::Gain(u, fast[best_r], params, res)) best_r = i;
+      }
+      agree += best_e == best_r ? 1 : 0;
+      ++total;
+    }
+  }
+  std::printf("[ agreement ] %d of %d (state, utility) pairs pick the same best view\n", agree, total);
+  EXPECT_GE(static_cast<double>(agree) / total, 0.9);
 }
 
 }  // namespace
