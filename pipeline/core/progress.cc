@@ -34,7 +34,7 @@ void Progress::Done() {
   if (finished_) return;
   finished_ = true;
   if (!enabled_) return;
-  Draw(true);
+  if (drawn_ != done_) Draw(true);  // the final state, unless Tick() just drew it
   std::fputc('\n', stderr);
 }
 
@@ -43,6 +43,7 @@ void Progress::Draw(bool force) {
   const auto now = std::chrono::steady_clock::now();
   if (!force && now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
+  drawn_ = done_;
   constexpr int kWidth = 30;
   const double fraction = total_ == 0 ? 1.0 : static_cast<double>(done_) / total_;
   const int filled = static_cast<int>(fraction * kWidth);

@@ -8,6 +8,7 @@
 #include "pipeline/core/fs.h"
 #include "pipeline/core/labels.h"
 #include "pipeline/core/pose.h"
+#include "pipeline/core/progress.h"
 #include "tests/support/temp_dir.h"
 
 namespace semexp {
@@ -122,6 +123,26 @@ TEST(Fs, UnwritableDirectoryIsAnError) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("file/run: cannot create directory"), std::string::npos);
   }
+}
+
+TEST(Progress, DrawsOnlyWhenAskedAndEndsOnTheTotal) {
+  ::testing::internal::CaptureStderr();
+  {
+    Progress quiet("quiet", 3, ProgressMode::kNever);
+    quiet.Tick(3);
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  ::testing::internal::CaptureStderr();
+  {
+    Progress shown("fuse", 3, ProgressMode::kAlways);
+    for (int i = 0; i < 3; ++i) shown.Tick();
+  }
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(out.find("fuse ["), std::string::npos);
+  EXPECT_NE(out.find("3/3"), std::string::npos);
+  EXPECT_EQ(out.find("3/3"), out.rfind("3/3"));  // the final state drawn once
+  EXPECT_EQ(out.back(), '\n');
+  EXPECT_THROW(ParseProgressMode("sometimes"), UsageError);
 }
 
 }  // namespace
