@@ -14,6 +14,8 @@ semexp_stage(annotate semexp_cloud)
 semexp_stage(fuse semexp_fuse)
 semexp_stage(explore semexp_explore)
 semexp_stage(replay semexp_explore)
+semexp_stage(metrics semexp_metrics_stage)
+semexp_stage(render semexp_render_stage)
 
 # `semexp <stage> ...` dispatches to semexp-<stage>.
 add_executable(semexp semexp/main.cc)

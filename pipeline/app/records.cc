@@ -18,11 +18,10 @@ void RecordFrames(db::Database& db, int64_t stage_run_id, const io::Flight& flig
     if (q.w() < 0) q.coeffs() *= -1;
     const std::string png = f.timestamp + ".png";
     insert.Run(f.timestamp, f.iteration, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w(),
-                   "rgb/" + png, "depth/" + png,
-                   flight.has_labels ? std::optional<std::string>("labels/" + png) : std::nullopt,
-                   flight.has_instances ? std::optional<std::string>("instances/" + png)
-                                        : std::nullopt,
-                   stage_run_id);
+               "rgb/" + png, "depth/" + png,
+               flight.has_labels ? std::optional<std::string>("labels/" + png) : std::nullopt,
+               flight.has_instances ? std::optional<std::string>("instances/" + png) : std::nullopt,
+               stage_run_id);
   }
   tx.Commit();
 }

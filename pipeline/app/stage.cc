@@ -58,8 +58,9 @@ int Stage::Main(int argc, char** argv, const std::function<void()>& check,
   try {
     EnsureWritableDir(ctx.run_dir);
     db::Database database = db::Database::Open(ctx.run_dir / "run.db");
-    db::StageRun stage_run(database, ctx.run_dir,
-                           {name_, Version(), JoinCommandLine(argc, argv), OptionsJson(app_).dump()});
+    db::StageRun stage_run(
+        database, ctx.run_dir,
+        {name_, Version(), JoinCommandLine(argc, argv), OptionsJson(app_).dump()});
     ctx.db = &database;
     ctx.run = &stage_run;
     try {

@@ -16,9 +16,9 @@ namespace fs = std::filesystem;
 
 // Options every stage has (DESIGN §3).
 struct CommonOptions {
-  std::string run_dir;          // --run: the run directory the stage reads and writes
-  std::string config;           // --config: YAML file of stage options (command line wins)
-  bool quiet = false;           // --quiet: no informational messages
+  std::string run_dir;            // --run: the run directory the stage reads and writes
+  std::string config;             // --config: YAML file of stage options (command line wins)
+  bool quiet = false;             // --quiet: no informational messages
   std::string progress = "auto";  // --progress: auto | always | never
 };
 

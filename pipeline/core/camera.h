@@ -9,15 +9,15 @@ namespace semexp {
 // its centre at integer coordinates, as in OpenCV and TUM: a point p_C projects to
 // u = fx * x / z + cx, v = fy * y / z + cy.
 struct PinholeCamera {
-  int width = 640;            // image width in pixels
-  int height = 480;           // image height in pixels
+  int width = 640;                // image width in pixels
+  int height = 480;               // image height in pixels
   double fx = 554.2562584220408;  // focal length in pixels along x (HFOV 60° at width 640)
   double fy = 554.2562584220408;  // focal length in pixels along y
-  double cx = 320.0;          // principal point x in pixels
-  double cy = 240.0;          // principal point y in pixels
-  double depth_scale = 5000;  // depth PNG value per metre (TUM/Kinect: 5000)
-  double min_range = 0.3;     // depth below this (metres) is not used by the mapping stages
-  double max_range = 5.0;     // sensor range in metres (mapping, gains)
+  double cx = 320.0;              // principal point x in pixels
+  double cy = 240.0;              // principal point y in pixels
+  double depth_scale = 5000;      // depth PNG value per metre (TUM/Kinect: 5000)
+  double min_range = 0.3;         // depth below this (metres) is not used by the mapping stages
+  double max_range = 5.0;         // sensor range in metres (mapping, gains)
 
   // Square pixels, principal point at the image centre, horizontal field of view in radians.
   static PinholeCamera FromHorizontalFov(int width, int height, double hfov_rad);

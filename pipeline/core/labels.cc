@@ -67,8 +67,9 @@ LabelSet LabelSet::Load(const std::string& path) {
 }
 
 LabelSet LabelSet::LoadNamed(const std::string& name) {
-  Require(!name.empty() && name.find('/') == std::string::npos && name.find("..") == std::string::npos,
-          "", "label_set", "expected a label set name such as 'ade20k150', got '" + name + "'");
+  Require(
+      !name.empty() && name.find('/') == std::string::npos && name.find("..") == std::string::npos,
+      "", "label_set", "expected a label set name such as 'ade20k150', got '" + name + "'");
   const auto path = DataDir() / "labels" / (name + ".csv");
   Require(std::filesystem::exists(path), path.string(), "label_set",
           "unknown label set '" + name + "'");

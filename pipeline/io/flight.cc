@@ -50,8 +50,8 @@ std::vector<ListingEntry> ReadListing(const fs::path& path) {
     } catch (const std::exception&) {
       used = 0;
     }
-    Require(used == e.timestamp.size() && std::isfinite(e.time), path.string(), where + " timestamp",
-            "expected a number, got '" + e.timestamp + "'");
+    Require(used == e.timestamp.size() && std::isfinite(e.time), path.string(),
+            where + " timestamp", "expected a number, got '" + e.timestamp + "'");
     Require(entries.empty() || e.time > entries.back().time, path.string(), where + " timestamp",
             "timestamps must increase strictly (" + e.timestamp + " after " +
                 (entries.empty() ? "" : entries.back().timestamp) + ")");
@@ -133,7 +133,8 @@ Flight ReadFlight(const fs::path& dir) {
   Require(format == kFormat, yaml_file, "format",
           std::string("expected '") + kFormat + "', got '" + format + "'");
   flight.camera = ReadCamera(root["camera"], yaml_file);
-  if (root["label_set"]) flight.label_set = YamlField<std::string>(root["label_set"], yaml_file, "label_set");
+  if (root["label_set"])
+    flight.label_set = YamlField<std::string>(root["label_set"], yaml_file, "label_set");
   if (root["world"]) flight.world = YamlField<std::string>(root["world"], yaml_file, "world");
 
   // depth.txt defines the frames; every other listing must name the same stamps.
@@ -177,14 +178,16 @@ Flight ReadFlight(const fs::path& dir) {
       if (!(ss >> stamp) || stamp[0] == '#') continue;
       int iteration = -1;
       Require(static_cast<bool>(ss >> iteration) && iteration >= 0, path.string(),
-              "line " + std::to_string(line_no), "expected 'timestamp iteration' with iteration >= 0");
+              "line " + std::to_string(line_no),
+              "expected 'timestamp iteration' with iteration >= 0");
       by_stamp[stamp] = iteration;
     }
     int previous = 0;
     for (auto& frame : flight.frames) {
       auto it = by_stamp.find(frame.timestamp);
       Require(it != by_stamp.end(), path.string(), frame.timestamp, "frame has no iteration");
-      Require(it->second >= previous, path.string(), frame.timestamp, "iterations must not decrease");
+      Require(it->second >= previous, path.string(), frame.timestamp,
+              "iterations must not decrease");
       frame.iteration = previous = it->second;
     }
     flight.has_iterations = true;
@@ -242,9 +245,9 @@ void FlightWriter::AddFrame(const FlightFrame& frame, const ImageU8& rgb, const 
     if (flight_.has_labels) EnsureWritableDir(dir_ / "labels");
     if (flight_.has_instances) EnsureWritableDir(dir_ / "instances");
   }
-  Require((labels != nullptr) == flight_.has_labels &&
-              (instances != nullptr) == flight_.has_instances,
-          dir_.string(), frame.timestamp, "every frame must carry the same kinds of images");
+  Require(
+      (labels != nullptr) == flight_.has_labels && (instances != nullptr) == flight_.has_instances,
+      dir_.string(), frame.timestamp, "every frame must carry the same kinds of images");
   flight_.frames.push_back(frame);
   WritePng(flight_.RgbPath(i), rgb);
   WritePng(flight_.DepthPath(i), depth);
@@ -254,8 +257,10 @@ void FlightWriter::AddFrame(const FlightFrame& frame, const ImageU8& rgb, const 
 
 void FlightWriter::Finish() {
   auto listing = [&](const char* name, const char* sub, const char* what) {
-    std::string text = std::string("# ") + what + "\n# file: 'semexp flight'\n# timestamp filename\n";
-    for (const auto& f : flight_.frames) text += f.timestamp + " " + sub + "/" + f.timestamp + ".png\n";
+    std::string text =
+        std::string("# ") + what + "\n# file: 'semexp flight'\n# timestamp filename\n";
+    for (const auto& f : flight_.frames)
+      text += f.timestamp + " " + sub + "/" + f.timestamp + ".png\n";
     WriteFileAtomic(dir_ / name, text);
   };
   listing("rgb.txt", "rgb", "color images");
@@ -263,14 +268,16 @@ void FlightWriter::Finish() {
   if (flight_.has_labels) listing("labels.txt", "labels", "class label images (class id + 1)");
   if (flight_.has_instances) listing("instances.txt", "instances", "instance id images");
 
-  std::string gt = "# ground truth trajectory (T_world_camera, camera optical axes)\n"
-                   "# timestamp tx ty tz qx qy qz qw\n";
+  std::string gt =
+      "# ground truth trajectory (T_world_camera, camera optical axes)\n"
+      "# timestamp tx ty tz qx qy qz qw\n";
   for (const auto& f : flight_.frames) gt += FormatTumLine(f.timestamp, f.T_W_C) + "\n";
   WriteFileAtomic(dir_ / "groundtruth.txt", gt);
 
   if (flight_.has_iterations) {
     std::string it = "# timestamp iteration\n";
-    for (const auto& f : flight_.frames) it += f.timestamp + " " + std::to_string(f.iteration) + "\n";
+    for (const auto& f : flight_.frames)
+      it += f.timestamp + " " + std::to_string(f.iteration) + "\n";
     WriteFileAtomic(dir_ / "iterations.txt", it);
   }
 

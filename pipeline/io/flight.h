@@ -18,7 +18,7 @@ struct FlightFrame {
   std::string timestamp;  // as in the listings; file stems are "<timestamp>.png"
   double time = 0;        // seconds
   Transform T_W_C = Transform::Identity();
-  int iteration = 0;      // from iterations.txt, else the frame index
+  int iteration = 0;  // from iterations.txt, else the frame index
 };
 
 // A flight directory: TUM RGB-D layout + flight.yaml, with optional ground-truth labels and

@@ -14,9 +14,12 @@ namespace {
 
 const char* DepthName(int depth) {
   switch (depth) {
-    case CV_8U: return "8-bit";
-    case CV_16U: return "16-bit";
-    default: return "non-integer";
+    case CV_8U:
+      return "8-bit";
+    case CV_16U:
+      return "16-bit";
+    default:
+      return "non-integer";
   }
 }
 
@@ -51,9 +54,9 @@ cv::Mat ReadImage(const fs::path& path) {
 cv::Mat ReadChecked(const fs::path& path, int want_depth, int want_channels) {
   const cv::Mat mat = ReadImage(path);
   if (mat.depth() != want_depth) {
-    throw Error(path.string(), "bit depth",
-                std::string("expected a ") + DepthName(want_depth) + " PNG, got " +
-                    DepthName(mat.depth()));
+    throw Error(
+        path.string(), "bit depth",
+        std::string("expected a ") + DepthName(want_depth) + " PNG, got " + DepthName(mat.depth()));
   }
   if (mat.channels() != want_channels) {
     throw Error(path.string(), "channels",
@@ -91,8 +94,10 @@ void WriteMat(const fs::path& path, const cv::Mat& mat) {
 ImageU8 ReadPngRgb(const fs::path& path) {
   cv::Mat mat = ReadImage(path);
   if (mat.depth() != CV_8U) throw Error(path.string(), "bit depth", "expected an 8-bit colour PNG");
-  if (mat.channels() == 4) cv::cvtColor(mat, mat, cv::COLOR_BGRA2BGR);
-  else if (mat.channels() == 1) cv::cvtColor(mat, mat, cv::COLOR_GRAY2BGR);
+  if (mat.channels() == 4)
+    cv::cvtColor(mat, mat, cv::COLOR_BGRA2BGR);
+  else if (mat.channels() == 1)
+    cv::cvtColor(mat, mat, cv::COLOR_GRAY2BGR);
   return FromMat<uint8_t>(mat);
 }
 

@@ -18,7 +18,7 @@ ImageU8 ReadPng8(const fs::path& path, int channels);
 ImageU16 ReadPng16(const fs::path& path, int channels);
 
 // Deterministic PNG writing (same pixels → same bytes). Parent directories must exist.
-void WritePng(const fs::path& path, const ImageU8& image);  // 1 (gray) or 3 (RGB) channels
+void WritePng(const fs::path& path, const ImageU8& image);   // 1 (gray) or 3 (RGB) channels
 void WritePng(const fs::path& path, const ImageU16& image);  // 1 or 3 channels
 
 }  // namespace semexp::io

@@ -32,8 +32,9 @@ double ParseNumber(const std::string& text, const std::string& file, const std::
 // Parses the 8 columns of one TUM line (already split); `where` names it in errors.
 StampedPose ParseColumns(const std::vector<std::string>& cols, const std::string& file,
                          const std::string& where) {
-  Require(cols.size() == kColumns.size(), file, where,
-          "expected 8 columns 'timestamp tx ty tz qx qy qz qw', got " + std::to_string(cols.size()));
+  Require(
+      cols.size() == kColumns.size(), file, where,
+      "expected 8 columns 'timestamp tx ty tz qx qy qz qw', got " + std::to_string(cols.size()));
   std::array<double, 8> v{};
   for (size_t i = 0; i < v.size(); ++i) v[i] = ParseNumber(cols[i], file, where, kColumns[i]);
   const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);

@@ -66,7 +66,8 @@ void Fuse(FuseOptions options, app::StageContext& ctx) {
   options.integrator.num_classes = static_cast<int>(labels.size());
   options.integrator.Check();
   const fs::path clouds_dir = ctx.run_dir / "clouds";
-  Require(fs::is_directory(clouds_dir), clouds_dir.string(), "", "not found (run semexp-annotate first)");
+  Require(fs::is_directory(clouds_dir), clouds_dir.string(), "",
+          "not found (run semexp-annotate first)");
 
   // A previous fuse's history is replaced only when this one succeeds.
   const int64_t run_id = ctx.run->id();

@@ -14,9 +14,10 @@ namespace semexp::map {
 struct FuseOptions {
   std::string fusion = "max";    // max | bayes
   IntegratorOptions integrator;  // occupancy, ranges, fusion parameters
-  int snapshot_every = 10;       // write map/snapshots/iter_NNNN.ot every N iterations (and the last)
-  bool history = true;           // record every semantic voxel update in run.db voxel_updates
-  std::string compat = "none";   // none | seed-code: the authors' map quirks (carve 3 m, far points ignored)
+  int snapshot_every = 10;  // write map/snapshots/iter_NNNN.ot every N iterations (and the last)
+  bool history = true;      // record every semantic voxel update in run.db voxel_updates
+  std::string compat =
+      "none";  // none | seed-code: the authors' map quirks (carve 3 m, far points ignored)
 
   // Applies `fusion` and `compat` to `integrator`; throws UsageError naming the option.
   void Check();

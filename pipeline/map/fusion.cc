@@ -73,7 +73,8 @@ void FuseBayes(TopK& voxel, const TopK& observed, int num_classes, float floor) 
                                    std::max(ProbOf(observed, so, l), floor);
     total += post[static_cast<size_t>(i)];
   }
-  const double other = static_cast<double>(std::max(sv.unlisted, floor)) * std::max(so.unlisted, floor);
+  const double other =
+      static_cast<double>(std::max(sv.unlisted, floor)) * std::max(so.unlisted, floor);
   total += other * (num_classes - n);
 
   // Rank by posterior (ties: lower class); an insertion sort of at most 2k entries.

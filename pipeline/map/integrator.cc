@@ -16,7 +16,8 @@ constexpr uint8_t kOccupied = 2;
 }  // namespace
 
 void IntegratorOptions::Check() const {
-  if (!(resolution > 0.001 && resolution < 10)) throw UsageError("--resolution", "expected 0.001..10 m");
+  if (!(resolution > 0.001 && resolution < 10))
+    throw UsageError("--resolution", "expected 0.001..10 m");
   if (!(prob_hit > 0.5 && prob_hit < 1)) throw UsageError("--prob-hit", "expected 0.5 < p < 1");
   if (!(prob_miss > 0 && prob_miss < 0.5)) throw UsageError("--prob-miss", "expected 0 < p < 0.5");
   if (!(clamp_min > 0 && clamp_min < clamp_max && clamp_max < 1)) {
@@ -32,11 +33,13 @@ void IntegratorOptions::Check() const {
   if (max_range / resolution > 400) {
     throw UsageError("--max-range", "max-range / resolution must be <= 400 (the per-frame grid)");
   }
-  if (!(max_penalty > 0 && max_penalty <= 1)) throw UsageError("--max-penalty", "expected 0 < f <= 1");
+  if (!(max_penalty > 0 && max_penalty <= 1))
+    throw UsageError("--max-penalty", "expected 0 < f <= 1");
   if (num_classes < TopK::kSize || num_classes > 255) {
     throw UsageError("label_set", "needs 3..255 classes");
   }
-  if (!(bayes_floor > 0 && bayes_floor < 0.1F)) throw UsageError("--bayes-floor", "expected 0 < f < 0.1");
+  if (!(bayes_floor > 0 && bayes_floor < 0.1F))
+    throw UsageError("--bayes-floor", "expected 0 < f < 0.1");
 }
 
 Integrator::Integrator(SemanticOcTree& tree, const IntegratorOptions& options)
@@ -115,7 +118,8 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
 
   auto mark_free = [this](const octomap::OcTreeKey& key) {
     const int64_t cell = Index(key);
-    if (cell >= 0 && state_[static_cast<size_t>(cell)] == 0) state_[static_cast<size_t>(cell)] = kFree;
+    if (cell >= 0 && state_[static_cast<size_t>(cell)] == 0)
+      state_[static_cast<size_t>(cell)] = kFree;
   };
   const double max_range = options_.max_range;
   const double carve = options_.carve_range;
@@ -127,7 +131,8 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
       if (distance <= carve) {
         TraceRay(tree_, origin, p, mark_free);
       } else {
-        TraceRay(tree_, origin, origin + (p - origin).normalized() * static_cast<float>(carve), mark_free);
+        TraceRay(tree_, origin, origin + (p - origin).normalized() * static_cast<float>(carve),
+                 mark_free);
       }
       octomap::OcTreeKey key;
       if (tree_.coordToKeyChecked(p, key)) {
@@ -138,7 +143,8 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
       }
     } else if (options_.carve_far_points) {
       // No surface within range: carve along the ray only (OctoMap's maxrange behaviour).
-      TraceRay(tree_, origin, origin + (p - origin).normalized() * static_cast<float>(carve), mark_free);
+      TraceRay(tree_, origin, origin + (p - origin).normalized() * static_cast<float>(carve),
+               mark_free);
     }
   }
   // Endpoints marked after free cells of later rays must stay occupied: the marking above only

@@ -16,14 +16,14 @@ enum class Fusion { kMax, kBayes };
 
 // Occupancy and integration parameters (DESIGN §5; defaults = the paper).
 struct IntegratorOptions {
-  double resolution = 0.15;   // voxel edge (m)
-  double prob_hit = 0.7;      // occupancy update of a ray's end voxel
-  double prob_miss = 0.4;     // ... of the voxels a ray passes through
-  double clamp_min = 0.12;    // occupancy clamping (OctoMap's)
+  double resolution = 0.15;  // voxel edge (m)
+  double prob_hit = 0.7;     // occupancy update of a ray's end voxel
+  double prob_miss = 0.4;    // ... of the voxels a ray passes through
+  double clamp_min = 0.12;   // occupancy clamping (OctoMap's)
   double clamp_max = 0.97;
   double occupancy_threshold = 0.5;  // occupied above this
-  double max_range = 5.0;     // points farther than this are not surfaces; their rays are truncated
-  double carve_range = 5.0;   // free space is carved up to this distance (authors' code: 3 m)
+  double max_range = 5.0;    // points farther than this are not surfaces; their rays are truncated
+  double carve_range = 5.0;  // free space is carved up to this distance (authors' code: 3 m)
   bool carve_far_points = true;  // rays of points beyond max_range carve free space (OctoMap's
                                  // insertPointCloud); false = ignore them (authors' code)
   Fusion fusion = Fusion::kMax;
@@ -39,10 +39,10 @@ struct VoxelUpdate {
   octomap::OcTreeKey key;
   uint8_t observed_label = 0;  // class id + 1 of this frame's aggregated observation
   float observed_confidence = 0;
-  uint8_t fused_label = 0;     // the voxel after fusion
+  uint8_t fused_label = 0;  // the voxel after fusion
   float fused_confidence = 0;
   uint16_t visits = 0;
-  float occupancy = 0;         // probability after the update
+  float occupancy = 0;  // probability after the update
 };
 
 // Integrates annotated clouds into a SemanticOcTree, one frame at a time. Per frame: every ray is
@@ -65,8 +65,8 @@ class Integrator {
     float sum = 0;
   };
   struct Accumulator {
-    uint32_t points = 0;             // labelled points in the voxel
-    std::vector<LabelSum> sums;      // per class
+    uint32_t points = 0;         // labelled points in the voxel
+    std::vector<LabelSum> sums;  // per class
   };
 
   void ResetGrid(const octomap::OcTreeKey& centre);
@@ -77,13 +77,13 @@ class Integrator {
 
   SemanticOcTree& tree_;
   IntegratorOptions options_;
-  int half_ = 0;   // grid half-size in voxels
-  int side_ = 0;   // 2 * half + 1
-  octomap::OcTreeKey base_;  // key of grid cell (0, 0, 0)
-  std::vector<uint8_t> state_;       // per cell: 0 untouched, 1 free, 2 occupied
-  std::vector<int32_t> slot_;        // per cell: accumulator index or -1
+  int half_ = 0;                // grid half-size in voxels
+  int side_ = 0;                // 2 * half + 1
+  octomap::OcTreeKey base_;     // key of grid cell (0, 0, 0)
+  std::vector<uint8_t> state_;  // per cell: 0 untouched, 1 free, 2 occupied
+  std::vector<int32_t> slot_;   // per cell: accumulator index or -1
   std::vector<Accumulator> accumulators_;
-  std::vector<int64_t> touched_;     // cells whose slot_ is set
+  std::vector<int64_t> touched_;  // cells whose slot_ is set
 };
 
 }  // namespace semexp::map

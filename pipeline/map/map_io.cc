@@ -5,6 +5,8 @@
 
 #include <bitset>
 #include <fstream>
+#include <iostream>
+#include <streambuf>
 #include <sstream>
 
 #include "pipeline/core/error.h"
@@ -27,6 +29,26 @@ void WriteStructure(const SemanticOcTree& tree, const SemanticOcTreeNode* node, 
   }
 }
 
+// OctoMap reports progress ("Reading octree type ...", "done.") on std::cout/std::cerr; a stage's
+// streams are for its own messages, so map I/O runs with them silenced.
+class QuietOctomap {
+ public:
+  QuietOctomap() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {}
+  ~QuietOctomap() {
+    std::cout.rdbuf(out_);
+    std::cerr.rdbuf(err_);
+  }
+  QuietOctomap(const QuietOctomap&) = delete;
+  QuietOctomap& operator=(const QuietOctomap&) = delete;
+
+ private:
+  struct NullBuffer : std::streambuf {
+    int overflow(int c) override { return c; }
+  } null_;
+  std::streambuf* out_;
+  std::streambuf* err_;
+};
+
 template <typename Target>
 void CopyParameters(const SemanticOcTree& from, Target& to) {
   to.setProbHit(from.getProbHit());
@@ -46,6 +68,7 @@ void CheckWritten(std::ofstream& out, const fs::path& path) {
 void WriteSemanticTree(const SemanticOcTree& tree, const fs::path& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw Error(path.string(), "", "cannot create file");
+  const QuietOctomap quiet;
   tree.write(out);
   CheckWritten(out, path);
 }
@@ -55,6 +78,7 @@ std::unique_ptr<SemanticOcTree> ReadSemanticTree(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string(), "", "cannot open map (run semexp-fuse first)");
   std::unique_ptr<octomap::AbstractOcTree> tree;
+  const QuietOctomap quiet;
   try {
     tree.reset(octomap::AbstractOcTree::read(in));
   } catch (const Error& e) {
@@ -63,13 +87,15 @@ std::unique_ptr<SemanticOcTree> ReadSemanticTree(const fs::path& path) {
   if (!tree) throw Error(path.string(), "header", "not a readable OctoMap .ot file");
   auto* semantic = dynamic_cast<SemanticOcTree*>(tree.get());
   if (semantic == nullptr) {
-    throw Error(path.string(), "id", "expected tree type SemanticOcTree, got " + tree->getTreeType());
+    throw Error(path.string(), "id",
+                "expected tree type SemanticOcTree, got " + tree->getTreeType());
   }
   tree.release();
   return std::unique_ptr<SemanticOcTree>(semantic);
 }
 
 void WriteOccupancyBinary(const SemanticOcTree& tree, const fs::path& path) {
+  const QuietOctomap quiet;
   octomap::OcTree occupancy(tree.getResolution());
   CopyParameters(tree, occupancy);
   if (tree.getRoot() != nullptr) {
@@ -87,17 +113,20 @@ void WriteOccupancyBinary(const SemanticOcTree& tree, const fs::path& path) {
 }
 
 void WriteClassColorTree(const SemanticOcTree& tree, const LabelSet& labels, const fs::path& path) {
+  const QuietOctomap quiet;
   octomap::ColorOcTree color(tree.getResolution());
   CopyParameters(tree, color);
   if (tree.getRoot() != nullptr) {
     std::stringstream stream(std::ios::in | std::ios::out | std::ios::binary);
-    WriteStructure(tree, tree.getRoot(), stream, [&labels](const SemanticOcTreeNode& n, std::ostream& s) {
-      const float value = n.getValue();
-      s.write(reinterpret_cast<const char*>(&value), sizeof(value));
-      Rgb rgb{255, 255, 255};
-      if (n.label != 0 && labels.Contains(n.label - 1)) rgb = labels.at(n.label - 1).color;
-      s.write(reinterpret_cast<const char*>(rgb.data()), 3);
-    });
+    WriteStructure(tree, tree.getRoot(), stream,
+                   [&labels](const SemanticOcTreeNode& n, std::ostream& s) {
+                     const float value = n.getValue();
+                     s.write(reinterpret_cast<const char*>(&value), sizeof(value));
+                     Rgb rgb{255, 255, 255};
+                     if (n.label != 0 && labels.Contains(n.label - 1))
+                       rgb = labels.at(n.label - 1).color;
+                     s.write(reinterpret_cast<const char*>(rgb.data()), 3);
+                   });
     color.readData(stream);
   }
   std::ofstream out(path, std::ios::binary);

@@ -38,7 +38,8 @@ void SemanticOcTree::EnsureRegistered() {
   (void)registered;
 }
 
-SemanticOcTree::SemanticOcTree(double res) : octomap::OccupancyOcTreeBase<SemanticOcTreeNode>(res) {}
+SemanticOcTree::SemanticOcTree(double res)
+    : octomap::OccupancyOcTreeBase<SemanticOcTreeNode>(res) {}
 
 TopK& SemanticOcTree::MutableTopK(SemanticOcTreeNode& node) {
   if (node.topk == 0) {

@@ -45,10 +45,10 @@ class SemanticOcTreeNode : public octomap::OcTreeNode {
   }
   bool IsLabelled() const { return label != 0; }
 
-  uint8_t label = 0;       // class id + 1 of the fused class; 0 = unlabelled
-  uint16_t visits = 0;     // frames in which the voxel was observed as a surface
-  float confidence = 0;    // confidence of the fused class
-  uint32_t topk = 0;       // 1 + index into SemanticOcTree's top-k pool; 0 = none
+  uint8_t label = 0;     // class id + 1 of the fused class; 0 = unlabelled
+  uint16_t visits = 0;   // frames in which the voxel was observed as a surface
+  float confidence = 0;  // confidence of the fused class
+  uint32_t topk = 0;     // 1 + index into SemanticOcTree's top-k pool; 0 = none
 };
 
 // The semantic OctoMap, registered with OctoMap as tree type "SemanticOcTree" so that

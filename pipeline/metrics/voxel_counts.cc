@@ -53,7 +53,7 @@ VoxelCounts CountVoxels(const map::SemanticOcTree& tree, const world::Aabb& box_
       counts.free += voxels;
     } else if (it->label == 0) {
       counts.occupied_unlabelled += voxels;
-    } else if (it->confidence < confidence_threshold) {
+    } else if (it->confidence < static_cast<float>(confidence_threshold)) {  // node precision
       counts.occupied_low_confidence += voxels;
     } else {
       counts.occupied_high_confidence += voxels;

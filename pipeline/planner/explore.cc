@@ -67,9 +67,10 @@ void RecordPlan(db::Database& database, int64_t run_id, int iteration, const Pla
 void ExploreOptions::Check() {
   if (world.empty()) throw UsageError("--world", "is required");
   if (!ParseUtility(utility)) {
-    throw UsageError("--utility", "unknown utility '" + utility +
-                                      "' (volumetric, pure_entropy, average_entropy, "
-                                      "occlusion_aware, unobserved_voxels, svv, svoi, svoi_person)");
+    throw UsageError("--utility",
+                     "unknown utility '" + utility +
+                         "' (volumetric, pure_entropy, average_entropy, "
+                         "occlusion_aware, unobserved_voxels, svv, svoi, svoi_person)");
   }
   if (!ParseEvaluator(evaluator)) {
     throw UsageError("--evaluator", "expected raycast or exhaustive, got '" + evaluator + "'");
@@ -138,8 +139,10 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--hfov", o.hfov_deg, "Camera horizontal FOV (degrees)");
   cli.add_option("--clip-near", o.clip_near, "Nearest surface the sensor sees (m)");
   cli.add_option("--clip-far", o.clip_far, "Farthest surface the sensor sees (m)");
-  cli.add_option("--segment-seed", o.segment_seed, "Synthetic segmentation seed (= semexp-segment --seed)");
-  cli.add_option("--noise-model", o.noise_model, "Synthetic segmentation noise model (default data/segmentation/synthetic.yaml)");
+  cli.add_option("--segment-seed", o.segment_seed,
+                 "Synthetic segmentation seed (= semexp-segment --seed)");
+  cli.add_option("--noise-model", o.noise_model,
+                 "Synthetic segmentation noise model (default data/segmentation/synthetic.yaml)");
   cli.add_option("--frame-period", o.frame_period, "Seconds between frames");
 }
 
@@ -220,7 +223,9 @@ void Explore(ExploreOptions options, app::StageContext& ctx) {
     const double res = tree.getResolution();
     const Plan plan = rrt.Grow(
         current, reseed,
-        [&](const View& v) { return Gain(utility, visibility.Visible(v), options.utility_params, res); },
+        [&](const View& v) {
+          return Gain(utility, visibility.Visible(v), options.utility_params, res);
+        },
         options.utility_params, rng);
     const double plan_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -19,28 +19,28 @@ namespace semexp::planner {
 
 // Options of semexp-explore (defaults = the paper's experiment, DESIGN §5–§6).
 struct ExploreOptions {
-  std::string world;                    // world JSON
-  std::string utility = "volumetric";   // one of the seven, or svoi_person
-  std::vector<std::string> interest;    // SVOI interest classes by name (empty = all)
-  int iterations = 120;                 // planning iterations after the take-off turn
-  uint64_t seed = 1;                    // the run's one seed: planner samples (per iteration)
-  std::string evaluator = "raycast";    // gain evaluator: raycast | exhaustive
-  ViewModel view;                       // frustum and gain range
-  UtilityParams utility_params;         // α, β, thresholds, λ (interest set from `interest`)
-  PlannerOptions planner;               // RRT sizes, edge length, collision box
-  map::IntegratorOptions integrator;    // the loop's fusion (= semexp-fuse defaults)
-  std::string fusion = "max";           // max | bayes
-  std::string compat = "none";          // none | seed-code (authors' utilities and map)
-  int spin_steps = 12;                  // take-off: views turning on the spot (iteration 0)
+  std::string world;                   // world JSON
+  std::string utility = "volumetric";  // one of the seven, or svoi_person
+  std::vector<std::string> interest;   // SVOI interest classes by name (empty = all)
+  int iterations = 120;                // planning iterations after the take-off turn
+  uint64_t seed = 1;                   // the run's one seed: planner samples (per iteration)
+  std::string evaluator = "raycast";   // gain evaluator: raycast | exhaustive
+  ViewModel view;                      // frustum and gain range
+  UtilityParams utility_params;        // α, β, thresholds, λ (interest set from `interest`)
+  PlannerOptions planner;              // RRT sizes, edge length, collision box
+  map::IntegratorOptions integrator;   // the loop's fusion (= semexp-fuse defaults)
+  std::string fusion = "max";          // max | bayes
+  std::string compat = "none";         // none | seed-code (authors' utilities and map)
+  int spin_steps = 12;                 // take-off: views turning on the spot (iteration 0)
   // The sensor (= semexp-simulate defaults) and the segmentation (= semexp-segment defaults).
   int width = 640;
   int height = 480;
   double hfov_deg = 60;
   double clip_near = 0.3;
   double clip_far = 8.0;
-  uint64_t segment_seed = 1;            // semexp-segment --seed that reproduces the loop
-  std::string noise_model;              // empty = data/segmentation/synthetic.yaml
-  double frame_period = 0.2;            // seconds between frames (5 Hz)
+  uint64_t segment_seed = 1;  // semexp-segment --seed that reproduces the loop
+  std::string noise_model;    // empty = data/segmentation/synthetic.yaml
+  double frame_period = 0.2;  // seconds between frames (5 Hz)
 
   void Check();  // resolves fusion/compat into the sub-options; throws UsageError
 };

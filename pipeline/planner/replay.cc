@@ -67,7 +67,8 @@ struct RecordedIteration {
 
 std::vector<RecordedIteration> RecordedIterations(db::Database& database) {
   std::vector<RecordedIteration> out;
-  auto q = database.Prepare("SELECT iteration, x, y, z, yaw, tree_size FROM iterations ORDER BY iteration");
+  auto q = database.Prepare(
+      "SELECT iteration, x, y, z, yaw, tree_size FROM iterations ORDER BY iteration");
   while (q.Step()) {
     RecordedIteration r;
     r.iteration = static_cast<int>(q.Int64(0));
@@ -109,7 +110,8 @@ void ScoreCandidates(db::Database& database, int64_t run_id, int iteration,
     c.gain = AllGains(visibility.Visible(c.view), params, res);
     for (int u = 0; u < kNumUtilities; ++u) {
       c.branch[static_cast<size_t>(u)] =
-          p.branch[static_cast<size_t>(u)] + DiscountedGain(c.gain[static_cast<size_t>(u)], c.path_length, params);
+          p.branch[static_cast<size_t>(u)] +
+          DiscountedGain(c.gain[static_cast<size_t>(u)], c.path_length, params);
     }
   }
   db::Transaction tx(database);
@@ -119,7 +121,8 @@ void ScoreCandidates(db::Database& database, int64_t run_id, int iteration,
   for (int u = 0; u < kNumUtilities; ++u) {
     int best = 0;
     for (size_t i = 0; i < nodes.size(); ++i) {
-      if (nodes[i].branch[static_cast<size_t>(u)] > nodes[static_cast<size_t>(best)].branch[static_cast<size_t>(u)]) {
+      if (nodes[i].branch[static_cast<size_t>(u)] >
+          nodes[static_cast<size_t>(best)].branch[static_cast<size_t>(u)]) {
         best = static_cast<int>(i);
       }
     }
@@ -181,7 +184,9 @@ void Replay(const ReplayOptions& options, app::StageContext& ctx) {
       std::mt19937_64 rng(StreamSeed(explore.seed, static_cast<uint64_t>(r.iteration)));
       const Plan plan = rrt.Grow(
           current, reseed,
-          [&](const View& v) { return Gain(utility, visibility.Visible(v), explore.utility_params, res); },
+          [&](const View& v) {
+            return Gain(utility, visibility.Visible(v), explore.utility_params, res);
+          },
           explore.utility_params, rng);
       const std::string where = "iteration " + std::to_string(r.iteration);
       Require(plan.found && plan.branch.size() >= 2, (ctx.run_dir / "run.db").string(), where,

@@ -43,7 +43,8 @@ bool Rrt::BoxFree(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& vehicl
           continue;
         }
         const octomap::point3d c = tree_.keyToCoord(key);
-        const Eigen::Vector3d d(c.x() - vehicle_W.x(), c.y() - vehicle_W.y(), c.z() - vehicle_W.z());
+        const Eigen::Vector3d d(c.x() - vehicle_W.x(), c.y() - vehicle_W.y(),
+                                c.z() - vehicle_W.z());
         if (d.cwiseAbs().maxCoeff() > own) return false;  // unknown: a possible obstacle
       }
     }

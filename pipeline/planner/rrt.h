@@ -16,22 +16,22 @@ namespace semexp::planner {
 // Options of the receding-horizon RRT (DESIGN §5, after Bircher et al.; defaults = the
 // authors' configuration).
 struct PlannerOptions {
-  int min_nodes = 15;             // N_max: grow at least this many nodes ...
-  int max_nodes = 400;            // N_TOL: ... and give up here if no node has gain
-  double extension_range = 1.0;   // longest edge (m)
-  double collision_box = 0.25;    // edge of the box swept along every edge (m)
-  int max_samples = 20000;        // sampling attempts per plan before giving up
-  void Check() const;             // throws UsageError naming the option
+  int min_nodes = 15;            // N_max: grow at least this many nodes ...
+  int max_nodes = 400;           // N_TOL: ... and give up here if no node has gain
+  double extension_range = 1.0;  // longest edge (m)
+  double collision_box = 0.25;   // edge of the box swept along every edge (m)
+  int max_samples = 20000;       // sampling attempts per plan before giving up
+  void Check() const;            // throws UsageError naming the option
 };
 
 // One node of the planning tree.
 struct TreeNode {
   View view;
-  int parent = -1;           // index into Plan::nodes; -1 for the root
-  double gain = 0;           // utility of this view (m³)
-  double branch_gain = 0;    // Σ over root..this of gain · exp(−λ · path length)
-  double path_length = 0;    // along the tree from the root (m)
-  bool reseeded = false;     // from the previous plan's best branch
+  int parent = -1;         // index into Plan::nodes; -1 for the root
+  double gain = 0;         // utility of this view (m³)
+  double branch_gain = 0;  // Σ over root..this of gain · exp(−λ · path length)
+  double path_length = 0;  // along the tree from the root (m)
+  bool reseeded = false;   // from the previous plan's best branch
 };
 
 struct Plan {

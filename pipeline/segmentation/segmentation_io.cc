@@ -95,8 +95,8 @@ void WriteFrame(const fs::path& seg_dir, const std::string& ts, const FrameSegme
 FrameSegmentation ReadFrame(const fs::path& seg_dir, const SegmentationInfo& info,
                             const std::string& ts, int width, int height) {
   FrameSegmentation f;
-  f.labels = Checked(io::ReadPngGray8(LabelPath(seg_dir, ts)), LabelPath(seg_dir, ts), width,
-                     height, 1);
+  f.labels =
+      Checked(io::ReadPngGray8(LabelPath(seg_dir, ts)), LabelPath(seg_dir, ts), width, height, 1);
   f.confidence = Checked(io::ReadPngGray16(ConfidencePath(seg_dir, ts)),
                          ConfidencePath(seg_dir, ts), width, height, 1);
   if (info.has_topk) {

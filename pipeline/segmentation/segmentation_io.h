@@ -14,11 +14,11 @@ inline constexpr int kTopK = 3;
 
 // What RUN/segmentation/segmentation.yaml says about the per-frame files (schemas/segmentation.md).
 struct SegmentationInfo {
-  std::string backend;             // synthetic | onnx | precomputed | none
+  std::string backend;  // synthetic | onnx | precomputed | none
   std::string label_set = "ade20k150";
-  bool has_images = true;          // false for backend none: no per-frame files at all
-  bool has_topk = false;           // <ts>.topk_class.png / <ts>.topk_prob.png present
-  size_t frames = 0;               // frames segmented (= frames of the flight)
+  bool has_images = true;  // false for backend none: no per-frame files at all
+  bool has_topk = false;   // <ts>.topk_class.png / <ts>.topk_prob.png present
+  size_t frames = 0;       // frames segmented (= frames of the flight)
 };
 
 // One frame's segmentation. Label images use class id + 1 (0 = none); confidences and

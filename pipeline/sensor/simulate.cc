@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "pipeline/app/records.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
@@ -11,7 +12,6 @@
 #include "pipeline/io/flight.h"
 #include "pipeline/io/trajectory.h"
 #include "pipeline/render/renderer.h"
-#include "pipeline/app/records.h"
 #include "pipeline/world/world.h"
 
 namespace semexp::sensor {

@@ -84,8 +84,10 @@ void AddCylinder(SoupBuilder& b, double r, double height, int segments) {
     const double a0 = 2 * std::numbers::pi * i / segments;
     const double a1 = 2 * std::numbers::pi * (i + 1) / segments;
     const Eigen::Vector3d n0(std::cos(a0), std::sin(a0), 0), n1(std::cos(a1), std::sin(a1), 0);
-    const Eigen::Vector3d lo0 = r * n0 - Eigen::Vector3d(0, 0, hz), lo1 = r * n1 - Eigen::Vector3d(0, 0, hz);
-    const Eigen::Vector3d hi0 = lo0 + Eigen::Vector3d(0, 0, height), hi1 = lo1 + Eigen::Vector3d(0, 0, height);
+    const Eigen::Vector3d lo0 = r * n0 - Eigen::Vector3d(0, 0, hz),
+                          lo1 = r * n1 - Eigen::Vector3d(0, 0, hz);
+    const Eigen::Vector3d hi0 = lo0 + Eigen::Vector3d(0, 0, height),
+                          hi1 = lo1 + Eigen::Vector3d(0, 0, height);
     b.Vertex(lo0, n0), b.Vertex(lo1, n1), b.Vertex(hi1, n1);
     b.Vertex(lo0, n0), b.Vertex(hi1, n1), b.Vertex(hi0, n0);
     b.FlatTriangle({0, 0, hz}, hi0, hi1);
@@ -138,9 +140,15 @@ Aabb Part::Bounds() const {
     }
   };
   switch (shape) {
-    case Shape::kBox: add_local_box(0.5 * size); break;
-    case Shape::kCylinder: add_local_box({radius, radius, 0.5 * height}); break;
-    case Shape::kSphere: add_local_box(Eigen::Vector3d::Constant(radius)); break;
+    case Shape::kBox:
+      add_local_box(0.5 * size);
+      break;
+    case Shape::kCylinder:
+      add_local_box({radius, radius, 0.5 * height});
+      break;
+    case Shape::kSphere:
+      add_local_box(Eigen::Vector3d::Constant(radius));
+      break;
     case Shape::kMesh:
       for (const auto& v : mesh_vertices) box.Extend(T_W_P * v);
       break;
@@ -156,9 +164,15 @@ TriangleSoup Triangulate(const World& world, int segments) {
     for (const auto& part : object.parts) {
       b.part = &part;
       switch (part.shape) {
-        case Shape::kBox: AddBox(b, part.size); break;
-        case Shape::kCylinder: AddCylinder(b, part.radius, part.height, segments); break;
-        case Shape::kSphere: AddSphere(b, part.radius, segments); break;
+        case Shape::kBox:
+          AddBox(b, part.size);
+          break;
+        case Shape::kCylinder:
+          AddCylinder(b, part.radius, part.height, segments);
+          break;
+        case Shape::kSphere:
+          AddSphere(b, part.radius, segments);
+          break;
         case Shape::kMesh:
           for (const auto& t : part.mesh_triangles) {
             b.FlatTriangle(part.mesh_vertices[static_cast<size_t>(t[0])],

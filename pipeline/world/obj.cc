@@ -43,7 +43,8 @@ void LoadObj(const std::filesystem::path& path, const Eigen::Vector3d& scale,
         face.push_back(resolved);
       }
       Require(face.size() >= 3, file, where, "a face needs at least 3 vertices");
-      for (size_t k = 1; k + 1 < face.size(); ++k) triangles.emplace_back(face[0], face[k], face[k + 1]);
+      for (size_t k = 1; k + 1 < face.size(); ++k)
+        triangles.emplace_back(face[0], face[k], face[k + 1]);
     }
   }
   Require(!triangles.empty(), file, "", "mesh has no faces");

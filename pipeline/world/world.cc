@@ -31,7 +31,8 @@ class Reader {
     return v.get<std::string>();
   }
   double Number(const json& v, const std::string& path) const {
-    Require(v.is_number() && std::isfinite(v.get<double>()), file_, path, "expected a finite number");
+    Require(v.is_number() && std::isfinite(v.get<double>()), file_, path,
+            "expected a finite number");
     return v.get<double>();
   }
   double Positive(const json& node, const std::string& path, const char* key) const {
@@ -118,7 +119,8 @@ World LoadWorld(const fs::path& path) {
   try {
     root = json::parse(in);
   } catch (const json::parse_error& e) {
-    throw Error(file, "byte " + std::to_string(e.byte), "JSON parse error (truncated or malformed)");
+    throw Error(file, "byte " + std::to_string(e.byte),
+                "JSON parse error (truncated or malformed)");
   }
   const Reader r(file);
   World world;
@@ -164,7 +166,8 @@ World LoadWorld(const fs::path& path) {
     object.class_id = *class_id;
     object.instance_id = static_cast<int>(i) + 1;
     const json& parts = r.Field(objects[i], opath, "parts");
-    Require(parts.is_array() && !parts.empty(), file, opath + ".parts", "expected a non-empty array");
+    Require(parts.is_array() && !parts.empty(), file, opath + ".parts",
+            "expected a non-empty array");
     for (size_t k = 0; k < parts.size(); ++k) {
       object.parts.push_back(
           ReadPart(r, parts[k], opath + ".parts[" + std::to_string(k) + "]", path.parent_path()));

@@ -5,8 +5,9 @@
 int main(int argc, char** argv) {
   semexp::map::FuseOptions opts;
   semexp::map::IntegratorOptions& o = opts.integrator;
-  semexp::app::Stage stage("fuse", "Fuse RUN/clouds into the semantic OctoMap RUN/map/map.ot "
-                                   "(+ map.bt, map_color.ot, snapshots/) in frame order.");
+  semexp::app::Stage stage("fuse",
+                           "Fuse RUN/clouds into the semantic OctoMap RUN/map/map.ot "
+                           "(+ map.bt, map_color.ot, snapshots/) in frame order.");
   CLI::App& cli = stage.cli();
   cli.add_option("--fusion", opts.fusion, "Semantic fusion: max | bayes")
       ->check(CLI::IsMember({"max", "bayes"}));

@@ -10,11 +10,12 @@
 
 namespace {
 
-constexpr const char* kStages[] = {"simulate", "explore", "import",  "segment", "annotate", "fuse",
-                                   "replay",   "metrics", "render",  "report",  "audit"};
+constexpr const char* kStages[] = {"simulate", "explore", "import", "segment", "annotate", "fuse",
+                                   "replay",   "metrics", "render", "report",  "audit"};
 
 int Usage(FILE* out) {
-  std::fprintf(out, "usage: semexp <stage> [options]   (semexp <stage> --help for its options)\nstages:");
+  std::fprintf(
+      out, "usage: semexp <stage> [options]   (semexp <stage> --help for its options)\nstages:");
   for (const char* s : kStages) std::fprintf(out, " %s", s);
   std::fprintf(out, "\n");
   return out == stdout ? 0 : 2;
@@ -34,8 +35,8 @@ int main(int argc, char** argv) {
   }
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::filesystem::path exe = (ec ? std::filesystem::path(".") : self.parent_path()) /
-                                    ("semexp-" + stage);
+  const std::filesystem::path exe =
+      (ec ? std::filesystem::path(".") : self.parent_path()) / ("semexp-" + stage);
   std::vector<char*> args;
   std::string name = exe.string();
   args.push_back(name.data());

@@ -36,7 +36,8 @@ TEST(Camera, CheckNamesTheField) {
     c.Check("flight.yaml");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("flight.yaml: camera.fx: expected a finite value > 0", 0), 0U);
+    EXPECT_EQ(std::string(e.what()).rfind("flight.yaml: camera.fx: expected a finite value > 0", 0),
+              0U);
   }
 }
 

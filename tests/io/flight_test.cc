@@ -158,15 +158,21 @@ TEST(Flight, ListingsMustMatchAndNameExistingFiles) {
   const fs::path flight = dir / "flight";
   WriteFlight(flight);
   fs::remove(flight / "rgb" / "0.200000.png");
-  EXPECT_NE(ErrorOf([&] { ReadFlight(flight); }).find("rgb.txt: line 5: names a missing file 'rgb/0.200000.png'"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadFlight(flight);
+            }).find("rgb.txt: line 5: names a missing file 'rgb/0.200000.png'"),
             std::string::npos);
   WriteFlight(flight);
   Replace(flight / "depth.txt", "0.400000 depth", "0.100000 depth");
-  EXPECT_NE(ErrorOf([&] { ReadFlight(flight); }).find("depth.txt: line 6 timestamp: timestamps must increase"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadFlight(flight);
+            }).find("depth.txt: line 6 timestamp: timestamps must increase"),
             std::string::npos);
   WriteFlight(flight);
   Replace(flight / "groundtruth.txt", " 1.125000 ", " nan ");
-  EXPECT_NE(ErrorOf([&] { ReadFlight(flight); }).find("groundtruth.txt: line 3 tz: expected a finite number"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadFlight(flight);
+            }).find("groundtruth.txt: line 3 tz: expected a finite number"),
             std::string::npos);
 }
 
@@ -177,7 +183,9 @@ TEST(Flight, ImagesAreCheckedForDepthSizeAndIntegrity) {
   const Flight flight = ReadFlight(flight_dir);
   // An 8-bit PNG where 16-bit depth belongs.
   WritePng(flight.DepthPath(0), ImageU8(kW, kH));
-  EXPECT_NE(ErrorOf([&] { LoadDepth(flight, 0); }).find("0.000000.png: bit depth: expected a 16-bit PNG, got 8-bit"),
+  EXPECT_NE(ErrorOf([&] {
+              LoadDepth(flight, 0);
+            }).find("0.000000.png: bit depth: expected a 16-bit PNG, got 8-bit"),
             std::string::npos);
   // A truncated PNG.
   const std::string bytes = ReadText(flight.DepthPath(1));
@@ -185,7 +193,9 @@ TEST(Flight, ImagesAreCheckedForDepthSizeAndIntegrity) {
   EXPECT_NE(ErrorOf([&] { LoadDepth(flight, 1); }).find("not a readable PNG"), std::string::npos);
   // A label image of the wrong size.
   WritePng(flight.LabelPath(2), ImageU8(kW + 1, kH));
-  EXPECT_NE(ErrorOf([&] { LoadLabels(flight, 2); }).find("size: expected 8x6 (flight.yaml camera), got 9x6"),
+  EXPECT_NE(ErrorOf([&] {
+              LoadLabels(flight, 2);
+            }).find("size: expected 8x6 (flight.yaml camera), got 9x6"),
             std::string::npos);
 }
 

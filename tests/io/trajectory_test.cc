@@ -39,16 +39,19 @@ TEST(Trajectory, ReadsPosesWithCommentsAndCommas) {
   EXPECT_DOUBLE_EQ(poses[1].time, 1.0);
   EXPECT_TRUE(poses[1].T_W_C.translation().isApprox(Eigen::Vector3d(4, 5, 6)));
   // 90° about z maps x to y.
-  EXPECT_TRUE((poses[1].T_W_C.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(
+      (poses[1].T_W_C.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY()));
 }
 
 TEST(Trajectory, RejectsBadLinesNamingFileAndLine) {
-  EXPECT_NE(ErrorOf("0 1 2 3 0 0 0 1\n1 nan 0 0 0 0 0 1\n").find("t.txt: line 2 tx: expected a finite number"),
+  EXPECT_NE(ErrorOf("0 1 2 3 0 0 0 1\n1 nan 0 0 0 0 0 1\n")
+                .find("t.txt: line 2 tx: expected a finite number"),
             std::string::npos);
   EXPECT_NE(ErrorOf("0 1 2 3 0 0 0 2\n").find("line 1 qx qy qz qw: expected a unit quaternion"),
             std::string::npos);
   EXPECT_NE(ErrorOf("0 1 2 3 0 0 1\n").find("line 1: expected 8 columns"), std::string::npos);
-  EXPECT_NE(ErrorOf("1 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n").find("line 2 timestamp: timestamps must increase"),
+  EXPECT_NE(ErrorOf("1 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n")
+                .find("line 2 timestamp: timestamps must increase"),
             std::string::npos);
   EXPECT_NE(ErrorOf("# only a comment\n").find("no poses"), std::string::npos);
 }

@@ -42,7 +42,7 @@ TEST(FuseMax, RepeatedAgreementSaturatesAtTheObservedConfidence) {
   float conf = 0;
   for (int i = 0; i < 40; ++i) FuseMax(label, conf, 7, i == 0 ? 0.2F : 0.95F);
   EXPECT_NEAR(conf, 0.95F, 1e-6);  // means converge to the observation, never above 1
-  FuseMax(label, conf, 0, 1.0F);    // no label: no change
+  FuseMax(label, conf, 0, 1.0F);   // no label: no change
   EXPECT_EQ(label, 7);
 }
 

@@ -39,8 +39,9 @@ void StockInsert(octomap::OcTree& tree, const cloud::AnnotatedCloud& c, double m
   octomap::Pointcloud scan;
   for (const auto& p : c.points) scan.push_back(p.p_W.x(), p.p_W.y(), p.p_W.z());
   const Eigen::Vector3d o = c.T_W_C.translation();
-  tree.insertPointCloud(scan, octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()),
-                                               static_cast<float>(o.z())),
+  tree.insertPointCloud(scan,
+                        octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()),
+                                         static_cast<float>(o.z())),
                         max_range);
 }
 
@@ -122,11 +123,12 @@ TEST(Integrator, FarPointsCarveOnlyWhenAsked) {
   SemanticOcTree tree(options.resolution);
   Integrator integrator(tree, options);
   integrator.Integrate(Cloud({0.25, 0.25, 0.25}, {Point(4.25F, 0.25F, 0.25F)}), nullptr);
-  EXPECT_NE(tree.search(1.25, 0.25, 0.25), nullptr);   // carved
-  EXPECT_EQ(tree.search(4.25, 0.25, 0.25), nullptr);   // not a surface
+  EXPECT_NE(tree.search(1.25, 0.25, 0.25), nullptr);  // carved
+  EXPECT_EQ(tree.search(4.25, 0.25, 0.25), nullptr);  // not a surface
   options.carve_far_points = false;
   SemanticOcTree ignoring(options.resolution);
-  Integrator(ignoring, options).Integrate(Cloud({0.25, 0.25, 0.25}, {Point(4.25F, 0.25F, 0.25F)}), nullptr);
+  Integrator(ignoring, options)
+      .Integrate(Cloud({0.25, 0.25, 0.25}, {Point(4.25F, 0.25F, 0.25F)}), nullptr);
   EXPECT_EQ(ignoring.size(), 0U);
 }
 
@@ -137,10 +139,10 @@ TEST(Integrator, PointsOfOneFrameInOneVoxelMakeOneObservation) {
   Integrator integrator(tree, options);
   // Class 4 with 0.6 and 0.8 (sum 1.4) beats class 7 with 0.9: observation (4, 0.7).
   std::vector<VoxelUpdate> updates;
-  integrator.Integrate(Cloud({0.25, 0.25, 0.25}, {Point(2.1F, 0.2F, 0.2F, 4, 0.6F),
-                                                   Point(2.3F, 0.3F, 0.3F, 4, 0.8F),
-                                                   Point(2.4F, 0.1F, 0.4F, 7, 0.9F)}),
-                       &updates);
+  integrator.Integrate(
+      Cloud({0.25, 0.25, 0.25}, {Point(2.1F, 0.2F, 0.2F, 4, 0.6F), Point(2.3F, 0.3F, 0.3F, 4, 0.8F),
+                                 Point(2.4F, 0.1F, 0.4F, 7, 0.9F)}),
+      &updates);
   ASSERT_EQ(updates.size(), 1U);
   EXPECT_EQ(updates[0].observed_label, 4);
   EXPECT_FLOAT_EQ(updates[0].observed_confidence, 0.7F);
@@ -149,8 +151,8 @@ TEST(Integrator, PointsOfOneFrameInOneVoxelMakeOneObservation) {
   EXPECT_NEAR(updates[0].occupancy, 0.7, 1e-6);
   // A second frame: visits count frames, not points; max fusion averages 0.7 and 0.9.
   updates.clear();
-  integrator.Integrate(Cloud({0.25, 0.75, 0.25}, {Point(2.2F, 0.2F, 0.2F, 4, 0.9F),
-                                                   Point(2.2F, 0.3F, 0.2F, 4, 0.9F)}),
+  integrator.Integrate(Cloud({0.25, 0.75, 0.25},
+                             {Point(2.2F, 0.2F, 0.2F, 4, 0.9F), Point(2.2F, 0.3F, 0.2F, 4, 0.9F)}),
                        &updates);
   ASSERT_EQ(updates.size(), 1U);
   EXPECT_EQ(updates[0].visits, 2);

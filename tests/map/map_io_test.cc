@@ -84,7 +84,8 @@ TEST(MapIo, OccupancyAndColourTreesKeepOccupancy) {
   }
   const LabelSet labels = LabelSet::LoadNamed("ade20k150");
   WriteClassColorTree(tree, labels, dir / "map_color.ot");
-  std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read((dir / "map_color.ot").string()));
+  std::unique_ptr<octomap::AbstractOcTree> read(
+      octomap::AbstractOcTree::read((dir / "map_color.ot").string()));
   auto* color = dynamic_cast<octomap::ColorOcTree*>(read.get());
   ASSERT_NE(color, nullptr);
   const auto* n = color->search(octomap::point3d(0.1F, 0.3F, 0.5F));  // label 2 → class 1 building

@@ -1,1 +1,2 @@
-semexp_test(test_render SOURCES renderer_test.cc LIBS semexp_render semexp_world)
+semexp_test(test_render SOURCES renderer_test.cc figures_test.cc
+            LIBS semexp_render semexp_world semexp_render_stage)

@@ -44,7 +44,8 @@ std::string PlannerLog(const fs::path& run) {
       "SELECT iteration, x, y, z, yaw, gain, tree_size, path_length, utility,"
       " coalesce(termination_reason, '') FROM iterations ORDER BY iteration");
   while (it.Step()) {
-    for (int c = 0; c < 10; ++c) log += (c == 8 || c == 9 ? it.Text(c) : std::to_string(it.Double(c))) + " ";
+    for (int c = 0; c < 10; ++c)
+      log += (c == 8 || c == 9 ? it.Text(c) : std::to_string(it.Double(c))) + " ";
     log += "\n";
   }
   auto cand = database.Prepare(
@@ -76,7 +77,8 @@ TEST(Explore, SameSeedSameFlightAndLogOtherSeedOtherFlight) {
   EXPECT_EQ(Sha256File(dir / "a" / "map" / "explore_final.ot"),
             Sha256File(dir / "b" / "map" / "explore_final.ot"));
   EXPECT_EQ(Count(dir / "a", "SELECT count(*) FROM iterations"), 8);
-  EXPECT_EQ(Count(dir / "a", "SELECT count(*) FROM frames"), 12 + 8);  // take-off turn + 1 per iteration
+  EXPECT_EQ(Count(dir / "a", "SELECT count(*) FROM frames"),
+            12 + 8);  // take-off turn + 1 per iteration
 }
 
 TEST(Explore, OfflineChainReproducesTheLoopsMapAndReplayVerifies) {
@@ -99,10 +101,11 @@ TEST(Explore, OfflineChainReproducesTheLoopsMapAndReplayVerifies) {
   // One chosen candidate per iteration and utility; for the run's own utility it is the
   // candidate the run chose.
   EXPECT_EQ(Count(run, "SELECT count(*) FROM candidate_scores WHERE chosen = 1"), 7 * 8);
-  EXPECT_EQ(Count(run,
-                  "SELECT count(*) FROM candidate_scores s JOIN candidates c USING (iteration, node)"
-                  " WHERE s.utility = 'volumetric' AND s.chosen = 1 AND c.chosen = 1"),
-            8);
+  EXPECT_EQ(
+      Count(run,
+            "SELECT count(*) FROM candidate_scores s JOIN candidates c USING (iteration, node)"
+            " WHERE s.utility = 'volumetric' AND s.chosen = 1 AND c.chosen = 1"),
+      8);
 
   // A tampered decision is found and named.
   {
@@ -117,10 +120,12 @@ TEST(Explore, OfflineChainReproducesTheLoopsMapAndReplayVerifies) {
 TEST(Explore, BadInputIsRefusedBeforeAnyWork) {
   TempDir dir;
   const std::string base = "--quiet --world " + World("simple_room") + " --iterations 2 --run ";
-  CommandResult r = RunStage("semexp-explore", base + (dir / "a").string() + " --utility curiosity");
+  CommandResult r =
+      RunStage("semexp-explore", base + (dir / "a").string() + " --utility curiosity");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--utility: unknown utility 'curiosity'"), std::string::npos) << r.err;
-  r = RunStage("semexp-explore", base + (dir / "b").string() + " --utility svoi --interest person,unicorn");
+  r = RunStage("semexp-explore",
+               base + (dir / "b").string() + " --utility svoi --interest person,unicorn");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unicorn"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "b" / "flight"));
@@ -134,16 +139,20 @@ TEST(Explore, BadInputIsRefusedBeforeAnyWork) {
     return w;
   };
   WriteText(dir / "outside.json", with_start("\"start\": {\"position\": [9, 9, 1.2]"));
-  r = RunStage("semexp-explore", "--quiet --world " + (dir / "outside.json").string() + " --run " + (dir / "c").string());
+  r = RunStage("semexp-explore", "--quiet --world " + (dir / "outside.json").string() + " --run " +
+                                     (dir / "c").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(CountLines(r.err), 1);
-  EXPECT_NE(r.err.find("start.position: the start lies outside bounds"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("start.position: the start lies outside bounds"), std::string::npos)
+      << r.err;
   // Inside the table of simple_room.
   const world::World room = world::LoadWorld(World("simple_room"));
   const Eigen::Vector3d table = room.objects.back().parts.front().T_W_P.translation();
-  WriteText(dir / "inside.json", with_start("\"start\": {\"position\": [" + std::to_string(table.x()) + ", " +
-                                            std::to_string(table.y()) + ", " + std::to_string(table.z()) + "]"));
-  r = RunStage("semexp-explore", "--quiet --world " + (dir / "inside.json").string() + " --run " + (dir / "d").string());
+  WriteText(dir / "inside.json",
+            with_start("\"start\": {\"position\": [" + std::to_string(table.x()) + ", " +
+                       std::to_string(table.y()) + ", " + std::to_string(table.z()) + "]"));
+  r = RunStage("semexp-explore", "--quiet --world " + (dir / "inside.json").string() + " --run " +
+                                     (dir / "d").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("start.position: the start lies inside object"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "d" / "flight"));
@@ -160,8 +169,9 @@ class PaperHouse : public ::testing::TestWithParam<const char*> {};
 TEST_P(PaperHouse, CompletesTheExperiment) {
   TempDir dir;
   const fs::path run = dir / "run";
-  const CommandResult r = RunStage("semexp-explore", "--quiet --world " + World("paper_house") +
-                                                         " --utility " + GetParam() + " --run " + run.string());
+  const CommandResult r =
+      RunStage("semexp-explore", "--quiet --world " + World("paper_house") + " --utility " +
+                                     GetParam() + " --run " + run.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Count(run, "SELECT max(iteration) FROM iterations"), 120);
   const double coverage = Coverage(run, "paper_house");
@@ -187,7 +197,8 @@ TEST(Explore, AnUntunedHouseIsExploredToo) {
   const double coverage = Coverage(run, "office_house");
   std::printf("[ office_house ] coverage %.3f after 60 iterations\n", coverage);
   EXPECT_GE(coverage, 0.5);
-  EXPECT_GT(Count(run, "SELECT count(DISTINCT round(x, 0) || ',' || round(y, 0)) FROM iterations"), 10);
+  EXPECT_GT(Count(run, "SELECT count(DISTINCT round(x, 0) || ',' || round(y, 0)) FROM iterations"),
+            10);
 }
 
 }  // namespace
@@ -219,7 +230,8 @@ TEST(Explore, EvaluatorsAgreeOnRecordedPaperHouseStates) {
     std::snprintf(name, sizeof(name), "iter_%04d.ot", k);
     const auto tree = map::ReadSemanticTree(run / "map" / "snapshots" / name);
     std::vector<planner::View> views;
-    auto q = database.Prepare("SELECT x, y, z, yaw FROM candidates WHERE iteration = ? AND node > 0");
+    auto q =
+        database.Prepare("SELECT x, y, z, yaw FROM candidates WHERE iteration = ? AND node > 0");
     q.BindAll(k + 1);
     while (q.Step()) views.push_back({{q.Double(0), q.Double(1), q.Double(2)}, q.Double(3)});
     ASSERT_GE(views.size(), 10U);
@@ -228,7 +240,8 @@ TEST(Explore, EvaluatorsAgreeOnRecordedPaperHouseStates) {
     std::vector<planner::VisibleSet> exhaustive;
     std::vector<planner::VisibleSet> fast;
     for (const auto& v : views) {
-      exhaustive.push_back(planner::VisibleExhaustive(*tree, house.bounds, planner::ViewModel{}, v));
+      exhaustive.push_back(
+          planner::VisibleExhaustive(*tree, house.bounds, planner::ViewModel{}, v));
       fast.push_back(raycast.Visible(v));
     }
     for (const char* name_u : {"volumetric", "pure_entropy", "svv", "svoi", "unobserved_voxels"}) {
@@ -238,14 +251,18 @@ TEST(Explore, EvaluatorsAgreeOnRecordedPaperHouseStates) {
       size_t best_r = 0;
       for (size_t i = 0; i < views.size(); ++i) {
         const double res = tree->getResolution();
-        if (planner::Gain(u, exhaustive[i], params, res) > planner::Gain(u, exhaustive[best_e], params, res)) best_e = i;
-        if (planner::Gain(u, fast[i], params, res) > planner::Gain(u, fast[best_r], params, res)) best_r = i;
+        if (planner::Gain(u, exhaustive[i], params, res) >
+            planner::Gain(u, exhaustive[best_e], params, res))
+          best_e = i;
+        if (planner::Gain(u, fast[i], params, res) > planner::Gain(u, fast[best_r], params, res))
+          best_r = i;
       }
       agree += best_e == best_r ? 1 : 0;
       ++total;
     }
   }
-  std::printf("[ agreement ] %d of %d (state, utility) pairs pick the same best view\n", agree, total);
+  std::printf("[ agreement ] %d of %d (state, utility) pairs pick the same best view\n", agree,
+              total);
   EXPECT_GE(static_cast<double>(agree) / total, 0.9);
 }
 

@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "pipeline/core/fs.h"
-#include "pipeline/core/pose.h"
 #include "pipeline/core/labels.h"
+#include "pipeline/core/pose.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/map/map_io.h"
@@ -53,8 +53,8 @@ std::string Orbit() {
     const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * R_B_C());
     char line[160];
-    std::snprintf(line, sizeof(line), "%d.000000 0 0 1.2 %.12f %.12f %.12f %.12f\n", i, q.x(), q.y(),
-                  q.z(), q.w());
+    std::snprintf(line, sizeof(line), "%d.000000 0 0 1.2 %.12f %.12f %.12f %.12f\n", i, q.x(),
+                  q.y(), q.z(), q.w());
     text += line;
   }
   return text;
@@ -175,8 +175,8 @@ TEST_F(FuseStage, RecordsRunsHistoryAndHashes) {
     stages.push_back(runs.Text(0));
   }
   EXPECT_EQ(stages, (std::vector<std::string>{"simulate", "annotate", "fuse"}));
-  auto history = database.Prepare(
-      "SELECT count(*), count(DISTINCT frame), max(visits) FROM voxel_updates");
+  auto history =
+      database.Prepare("SELECT count(*), count(DISTINCT frame), max(visits) FROM voxel_updates");
   ASSERT_TRUE(history.Step());
   EXPECT_GT(history.Int64(0), 1000);
   EXPECT_EQ(history.Int64(1), 16);
@@ -200,7 +200,9 @@ TEST_F(FuseStage, FusingAgainGivesByteIdenticalMaps) {
   EXPECT_EQ(Sha256File(copy / "run" / "map" / "map.ot"), before);
   EXPECT_EQ(Sha256File(copy / "run" / "map" / "map.bt"), Sha256File(Run() / "map" / "map.bt"));
   // Bayes keeps the same occupancy.
-  ASSERT_EQ(RunStage("semexp-fuse", "--quiet --fusion bayes --run " + (copy / "run").string()).exit_code, 0);
+  ASSERT_EQ(
+      RunStage("semexp-fuse", "--quiet --fusion bayes --run " + (copy / "run").string()).exit_code,
+      0);
   EXPECT_EQ(Sha256File(copy / "run" / "map" / "map.bt"), Sha256File(Run() / "map" / "map.bt"));
 }
 
@@ -226,16 +228,17 @@ TEST_F(FuseStage, CloudWithMissingFieldFailsCleanly) {
   auto last = database.Prepare("SELECT status FROM stage_runs ORDER BY id DESC LIMIT 1");
   ASSERT_TRUE(last.Step());
   EXPECT_EQ(last.Text(0), "failed");
-  auto history = database.Prepare(
-      "SELECT count(DISTINCT stage_run_id) FROM voxel_updates");
+  auto history = database.Prepare("SELECT count(DISTINCT stage_run_id) FROM voxel_updates");
   ASSERT_TRUE(history.Step());
   EXPECT_EQ(history.Int64(0), 1);  // only the successful fuse's history remains
 }
 
 TEST(FuseUsage, BadOptionsAndMissingInputs) {
   TempDir dir;
-  EXPECT_EQ(RunStage("semexp-fuse", "--run " + (dir / "r").string() + " --fusion mean").exit_code, 2);
-  EXPECT_EQ(RunStage("semexp-fuse", "--run " + (dir / "r").string() + " --carve-range 9").exit_code, 2);
+  EXPECT_EQ(RunStage("semexp-fuse", "--run " + (dir / "r").string() + " --fusion mean").exit_code,
+            2);
+  EXPECT_EQ(RunStage("semexp-fuse", "--run " + (dir / "r").string() + " --carve-range 9").exit_code,
+            2);
   const CommandResult r = RunStage("semexp-fuse", "--run " + (dir / "r").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("flight"), std::string::npos) << r.err;

@@ -102,7 +102,8 @@ TEST(Simulate, WritesTheFlightAndRecordsTheRun) {
   int inputs = 0;
   while (artifacts.Step()) {
     const std::string role = artifacts.Text(0);
-    const fs::path path = role == "out" ? f.dir / "run" / artifacts.Text(1) : fs::path(artifacts.Text(1));
+    const fs::path path =
+        role == "out" ? f.dir / "run" / artifacts.Text(1) : fs::path(artifacts.Text(1));
     EXPECT_EQ(artifacts.Text(2), Sha256File(path)) << path;
     EXPECT_EQ(artifacts.Int64(3), static_cast<int64_t>(fs::file_size(path))) << path;
     (role == "out" ? outputs : inputs)++;
@@ -121,18 +122,18 @@ TEST(Simulate, SameInputsGiveByteIdenticalFlights) {
 TEST(Simulate, ConfigFileSetsOptionsAndCommandLineWins) {
   Fixture f;
   WriteText(f.dir / "sim.yaml", "width: 64\nheight: 48\nmax_range: 4.0\n");
-  const CommandResult r = RunStage(
-      "semexp-simulate", "--config " + (f.dir / "sim.yaml").string() + " --world " +
-                             (f.dir / "world.json").string() + " --trajectory " +
-                             (f.dir / "traj.txt").string() + " --run " + (f.dir / "run").string() +
-                             " --height 32 --quiet");
+  const CommandResult r =
+      RunStage("semexp-simulate", "--config " + (f.dir / "sim.yaml").string() + " --world " +
+                                      (f.dir / "world.json").string() + " --trajectory " +
+                                      (f.dir / "traj.txt").string() + " --run " +
+                                      (f.dir / "run").string() + " --height 32 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string yaml = ReadText(f.dir / "run" / "flight" / "flight.yaml");
   EXPECT_NE(yaml.find("width: 64, height: 32"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("max_range: 4}"), std::string::npos) << yaml;
   WriteText(f.dir / "bad.yaml", "widht: 64\n");
-  EXPECT_EQ(RunStage("semexp-simulate", "--config " + (f.dir / "bad.yaml").string() + " " +
-                                            f.Args("run2"))
+  EXPECT_EQ(RunStage("semexp-simulate",
+                     "--config " + (f.dir / "bad.yaml").string() + " " + f.Args("run2"))
                 .exit_code,
             2);
 }
@@ -190,7 +191,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"nan_in_pose", "traj.txt", "0.200000 0 0 1", "0.200000 0 nan 1",
                  "line 3 ty: expected a finite number"},
         BadInput{"non_unit_quaternion", "traj.txt", "0.400000 0 0.5 1 -0.5 0.5 -0.5 0.5",
-                 "0.400000 0 0.5 1 -0.5 0.5 -0.5 0.9", "line 4 qx qy qz qw: expected a unit quaternion"},
+                 "0.400000 0 0.5 1 -0.5 0.5 -0.5 0.9",
+                 "line 4 qx qy qz qw: expected a unit quaternion"},
         BadInput{"wrong_column_count", "traj.txt", "0.400000 0 0.5 1 ", "0.400000 0 0.5 ",
                  "line 4: expected 8 columns"}),
     [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });

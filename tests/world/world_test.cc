@@ -53,11 +53,12 @@ TEST(World, LoadsShapesClassesAndInstances) {
   EXPECT_EQ(w.objects[1].instance_id, 2);
   EXPECT_DOUBLE_EQ(w.start_yaw, 0.5);
   EXPECT_EQ(w.objects[0].parts[1].shape, Shape::kCylinder);
-  EXPECT_EQ(w.ObjectAt({1, 0, 0.3}), 1);     // inside the leg
-  EXPECT_EQ(w.ObjectAt({-1, 1, 0.35}), 2);   // inside the sphere
-  EXPECT_EQ(w.ObjectAt({-1, 1, 0.45}), 0);   // above it
+  EXPECT_EQ(w.ObjectAt({1, 0, 0.3}), 1);    // inside the leg
+  EXPECT_EQ(w.ObjectAt({-1, 1, 0.35}), 2);  // inside the sphere
+  EXPECT_EQ(w.ObjectAt({-1, 1, 0.45}), 0);  // above it
   // The rotated top: a point along its long axis rotated by 0.3 rad is inside.
-  EXPECT_TRUE(w.objects[0].parts[0].Contains({1 + 0.45 * std::cos(0.3), 0.45 * std::sin(0.3), 0.7}));
+  EXPECT_TRUE(
+      w.objects[0].parts[0].Contains({1 + 0.45 * std::cos(0.3), 0.45 * std::sin(0.3), 0.7}));
   EXPECT_FALSE(w.objects[0].parts[0].Contains({1.45, -0.2, 0.7}));
 }
 
@@ -75,7 +76,8 @@ TEST(World, TriangulatesEveryPartWithItsIds) {
 }
 
 TEST(World, BadWorldsNameFileAndField) {
-  EXPECT_NE(ErrorOfWorld(std::string(kMinimal).substr(0, 200)).find("w.json: byte"), std::string::npos);
+  EXPECT_NE(ErrorOfWorld(std::string(kMinimal).substr(0, 200)).find("w.json: byte"),
+            std::string::npos);
   EXPECT_NE(ErrorOfWorld(std::string(kMinimal).substr(0, 200)).find("JSON parse error"),
             std::string::npos);
   EXPECT_NE(ErrorOfWorld(Replaced(kMinimal, "\"size\": [1, 0.5, 0.1], ", ""))
@@ -99,8 +101,9 @@ TEST(World, BadWorldsNameFileAndField) {
   EXPECT_NE(ErrorOfWorld(Replaced(kMinimal, "[0, 0, 1], \"yaw\"", "[1, 0, 0.3], \"yaw\""))
                 .find("start.position: the start lies inside object 'table'"),
             std::string::npos);
-  EXPECT_NE(ErrorOfWorld(Replaced(kMinimal, "semexp-world/1", "semexp-world/9")).find("format: expected"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOfWorld(Replaced(kMinimal, "semexp-world/1", "semexp-world/9")).find("format: expected"),
+      std::string::npos);
 }
 
 TEST(World, MeshPartsLoadFromObj) {
@@ -109,8 +112,10 @@ TEST(World, MeshPartsLoadFromObj) {
   WriteText(dir / "cube.obj",
             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
             "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
-  WriteText(dir / "w.json", Replaced(kMinimal, R"({"shape": "sphere", "radius": 0.2, "position": [-1, 1, 0.2]})",
-                                     R"({"shape": "mesh", "path": "cube.obj", "scale": 0.5, "position": [-1, 1, 0]})"));
+  WriteText(
+      dir / "w.json",
+      Replaced(kMinimal, R"({"shape": "sphere", "radius": 0.2, "position": [-1, 1, 0.2]})",
+               R"({"shape": "mesh", "path": "cube.obj", "scale": 0.5, "position": [-1, 1, 0]})"));
   const World w = LoadWorld(dir / "w.json");
   const Part& mesh = w.objects[1].parts[0];
   EXPECT_EQ(mesh.mesh_triangles.size(), 12U);
