@@ -1,0 +1,95 @@
+#include "pipeline/metrics/map_metrics.h"
+
+namespace semexp::metrics {
+namespace {
+
+double Fraction(uint64_t num, uint64_t den) {
+  return den == 0 ? 0.0 : static_cast<double>(num) / static_cast<double>(den);
+}
+
+}  // namespace
+
+MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
+                   const world::World* world, const Thresholds& thresholds) {
+  MapMetrics m;
+  const VoxelGrid& grid = gt.grid;
+  const bool has_truth = world != nullptr;
+  const size_t num_objects = has_truth ? world->objects.size() : 0;
+  m.objects.resize(num_objects);
+  for (size_t o = 0; o < num_objects; ++o) {
+    m.objects[o].surface_voxels = gt.object_surface_voxels[o];
+  }
+  uint64_t known_observable = 0;
+  uint64_t surface_labelled = 0;
+  uint64_t surface_correct = 0;
+  const uint64_t n = grid.size();
+  for (uint64_t i = 0; i < n; ++i) {
+    const std::vector<uint32_t> surface =
+        has_truth ? gt.SurfaceObjects(i) : std::vector<uint32_t>{};
+    // Each truth class once per voxel (a voxel on two chairs is one chair voxel).
+    std::vector<int> truth_classes;
+    for (uint32_t o : surface) {
+      const int c = world->objects[o].class_id;
+      bool seen = false;
+      for (int t : truth_classes) seen = seen || t == c;
+      if (!seen) {
+        truth_classes.push_back(c);
+        ++m.classes[c].truth_voxels;
+      }
+    }
+    const bool observable = gt.observable.empty() || gt.observable[i] != 0;
+    octomap::OcTreeKey key;
+    for (int a = 0; a < 3; ++a) {
+      key[static_cast<unsigned>(a)] = static_cast<octomap::key_type>(grid.Key(i, a));
+    }
+    const map::SemanticOcTreeNode* node = tree.search(key);
+    if (node == nullptr) {
+      ++m.counts.unknown;
+      continue;
+    }
+    if (observable) ++known_observable;
+    if (!tree.isNodeOccupied(node)) {
+      ++m.counts.free;
+      continue;
+    }
+    if (node->label == 0) {
+      ++m.counts.occupied_unlabelled;
+      continue;
+    }
+    // Compared in float, the node's precision: a stored 0.7F is >= 0.7.
+    const bool confident_conf = node->confidence >= static_cast<float>(thresholds.confidence);
+    ++(confident_conf ? m.counts.occupied_high_confidence : m.counts.occupied_low_confidence);
+    const int cls = static_cast<int>(node->label) - 1;
+    ClassMetrics& cm = m.classes[cls];
+    ++cm.occupied_voxels;
+    bool correct = false;
+    for (int t : truth_classes) correct = correct || t == cls;
+    if (correct) ++cm.intersection;
+    if (!surface.empty()) {
+      ++surface_labelled;
+      surface_correct += correct ? 1 : 0;
+    }
+    const bool confident = confident_conf || node->visits >= thresholds.visits;
+    for (uint32_t o : surface) {
+      if (world->objects[o].class_id != cls) continue;
+      ++m.objects[o].occupied_with_class;
+      m.objects[o].confident += confident ? 1 : 0;
+    }
+  }
+  const uint64_t observable_total = gt.observable.empty() ? n : gt.observable_count;
+  m.coverage_observable = Fraction(known_observable, observable_total);
+  if (has_truth && surface_labelled > 0) {
+    m.label_accuracy = Fraction(surface_correct, surface_labelled);
+  }
+  for (auto& [cls, cm] : m.classes) {
+    const uint64_t uni = cm.occupied_voxels + cm.truth_voxels - cm.intersection;
+    if (has_truth && uni > 0) cm.iou = Fraction(cm.intersection, uni);
+  }
+  for (ObjectMetrics& om : m.objects) {
+    om.detected = om.occupied_with_class >= static_cast<uint64_t>(thresholds.min_detected_voxels);
+    om.sufficiently_labelled = om.detected && 2 * om.confident >= om.occupied_with_class;
+  }
+  return m;
+}
+
+}  // namespace semexp::metrics

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "pipeline/map/semantic_octree.h"
+#include "pipeline/metrics/ground_truth.h"
+#include "pipeline/metrics/voxel_counts.h"
+
+namespace semexp::metrics {
+
+// Thresholds of the per-object counts (DESIGN §5).
+struct Thresholds {
+  double confidence = 0.7;      // a voxel is confidently labelled at or above this
+  int visits = 3;               // ... or when observed in at least this many frames
+  int min_detected_voxels = 3;  // an object is detected with this many voxels of its class
+};
+
+// One object's counts in one map state.
+struct ObjectMetrics {
+  uint64_t surface_voxels = 0;         // its surface voxels (GroundTruth)
+  uint64_t occupied_with_class = 0;    // of those, occupied and fused to its class
+  uint64_t confident = 0;              // of those, confidence >= threshold or visits >= threshold
+  bool detected = false;               // occupied_with_class >= min_detected_voxels
+  bool sufficiently_labelled = false;  // detected and 2 * confident >= occupied_with_class
+};
+
+// One class's counts in one map state.
+struct ClassMetrics {
+  uint64_t occupied_voxels = 0;  // occupied grid voxels fused to the class
+  uint64_t intersection = 0;     // ... that are surface voxels of an object of the class
+  uint64_t truth_voxels = 0;     // surface voxels of the class's objects (0 without truth)
+  // |occupied ∩ truth| / |occupied ∪ truth|; nullopt without ground truth or an empty union.
+  std::optional<double> iou;
+};
+
+// Metrics of one map state over a grid (DESIGN §5).
+struct MapMetrics {
+  VoxelCounts counts;              // grid voxels by state
+  double coverage_observable = 0;  // known / all over the observable voxels
+  // Labelled occupied voxels on some object's surface whose class is one of those objects'
+  // classes, over all labelled occupied voxels on some surface; nullopt without any.
+  std::optional<double> label_accuracy;
+  std::map<int, ClassMetrics> classes;  // by class id: map classes and ground-truth classes
+  std::vector<ObjectMetrics> objects;   // per World::objects entry (empty without a world)
+};
+
+// Measures `tree` on `gt`'s grid. `world` (the one `gt` was built from) may be null: then the
+// grid's voxels are all observable and the object, accuracy and IoU parts stay empty.
+MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
+                   const world::World* world, const Thresholds& thresholds);
+
+}  // namespace semexp::metrics

@@ -1,0 +1,191 @@
+// semexp-metrics end to end: a small explored run through the offline chain, then the metrics
+// tables and CSVs; runs without ground truth; missing inputs.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/fs.h"
+#include "pipeline/db/database.h"
+#include "pipeline/world/world.h"
+#include "tests/support/run_command.h"
+
+namespace semexp {
+namespace {
+
+using testing::CommandResult;
+using testing::ReadText;
+using testing::RunStage;
+using testing::TempDir;
+
+std::string World(const std::string& name) {
+  return std::string(SEMEXP_SOURCE_DIR) + "/data/worlds/" + name + ".json";
+}
+
+int64_t Count(const fs::path& run, const std::string& sql) {
+  db::Database database = db::Database::Open(run / "run.db");
+  auto q = database.Prepare(sql);
+  EXPECT_TRUE(q.Step());
+  return q.Int64(0);
+}
+
+// Rows of a CSV without its header, split at commas.
+std::vector<std::vector<std::string>> CsvRows(const fs::path& path) {
+  std::istringstream in(ReadText(path));
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::string field;
+    std::istringstream cells(line);
+    while (std::getline(cells, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+TEST(Metrics, SmallExploredRun) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  ASSERT_EQ(RunStage("semexp-explore", "--quiet --world " + World("simple_room") +
+                                           " --iterations 6 --width 160 --height 120 --run " +
+                                           run.string())
+                .exit_code,
+            0);
+  const std::string quiet = "--quiet --run " + run.string();
+  // Before annotate there are no clouds.
+  CommandResult r = RunStage("semexp-metrics", quiet);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("clouds: not found (run semexp-annotate first)"), std::string::npos)
+      << r.err;
+  ASSERT_EQ(RunStage("semexp-segment", quiet).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-annotate", quiet).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-fuse", quiet).exit_code, 0);
+  r = RunStage("semexp-metrics", quiet);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Twice: the second run replaces the first's rows.
+  r = RunStage("semexp-metrics", quiet);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM iteration_metrics"), 7);
+  EXPECT_EQ(Count(run, "SELECT min(iteration) FROM iteration_metrics"), 0);
+  EXPECT_EQ(Count(run, "SELECT max(iteration) FROM iteration_metrics"), 6);
+  EXPECT_EQ(Count(run, "SELECT count(DISTINCT stage_run_id) FROM iteration_metrics"), 1);
+
+  // The world's objects.
+  const world::World world = world::LoadWorld(World("simple_room"));
+  ASSERT_EQ(Count(run, "SELECT count(*) FROM objects"), static_cast<int64_t>(world.objects.size()));
+  {
+    db::Database database = db::Database::Open(run / "run.db");
+    auto q = database.Prepare(
+        "SELECT id, name, class_id, class_name, surface_voxels FROM objects ORDER BY id");
+    for (const world::Object& obj : world.objects) {
+      ASSERT_TRUE(q.Step());
+      EXPECT_EQ(q.Int64(0), obj.instance_id);
+      EXPECT_EQ(q.Text(1), obj.name);
+      EXPECT_EQ(q.Int64(2), obj.class_id);
+      EXPECT_EQ(q.Text(3), obj.class_name);
+      EXPECT_GT(q.Int64(4), 0);
+    }
+  }
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM object_metrics"),
+            7 * static_cast<int64_t>(world.objects.size()));
+
+  // Coverage never falls; the counts always sum to the bounds box's voxels; the final map has
+  // detected objects and labels that mostly match.
+  const auto rows = CsvRows(run / "metrics" / "iterations.csv");
+  ASSERT_EQ(rows.size(), 7U);
+  db::Database database = db::Database::Open(run / "run.db");
+  auto q = database.Prepare(
+      "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
+      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy"
+      " FROM iteration_metrics ORDER BY iteration");
+  double last_bounds = 0;
+  double last_observable = 0;
+  int64_t total = -1;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_TRUE(q.Step());
+    ASSERT_EQ(rows[i].size(), 9U);
+    EXPECT_EQ(std::stoll(rows[i][0]), q.Int64(0));
+    EXPECT_EQ(q.Int64(0), static_cast<int64_t>(i));
+    EXPECT_DOUBLE_EQ(std::stod(rows[i][1]), q.Double(1));
+    EXPECT_DOUBLE_EQ(std::stod(rows[i][2]), q.Double(2));
+    for (int c = 3; c < 8; ++c) EXPECT_EQ(std::stoll(rows[i][static_cast<size_t>(c)]), q.Int64(c));
+    ASSERT_FALSE(q.IsNull(8));
+    EXPECT_DOUBLE_EQ(std::stod(rows[i][8]), q.Double(8));
+    EXPECT_GE(q.Double(1), last_bounds);
+    EXPECT_GE(q.Double(2), last_observable);
+    EXPECT_GE(q.Double(2), q.Double(1));  // solid interiors, mostly unknown, are left out
+    last_bounds = q.Double(1);
+    last_observable = q.Double(2);
+    const int64_t sum = q.Int64(3) + q.Int64(4) + q.Int64(5) + q.Int64(6) + q.Int64(7);
+    if (total >= 0) {
+      EXPECT_EQ(sum, total);
+    }
+    total = sum;
+    const double known = static_cast<double>(q.Int64(3) + q.Int64(4) + q.Int64(5) + q.Int64(6));
+    EXPECT_DOUBLE_EQ(q.Double(1), known / static_cast<double>(sum));
+  }
+  EXPECT_GT(last_bounds, 0.05);
+  EXPECT_GT(Count(run, "SELECT count(*) FROM object_metrics WHERE iteration = 6 AND detected = 1"),
+            0);
+  EXPECT_EQ(
+      Count(run, "SELECT count(*) FROM object_metrics WHERE sufficiently_labelled > detected"), 0);
+
+  // classes.csv and objects.csv hold the same rows as the db.
+  const auto class_rows = CsvRows(run / "metrics" / "classes.csv");
+  EXPECT_EQ(static_cast<int64_t>(class_rows.size()),
+            Count(run, "SELECT count(*) FROM class_metrics"));
+  EXPECT_EQ(class_rows.size() % 7, 0U);
+  auto cq = database.Prepare(
+      "SELECT iteration, class_id, occupied_voxels FROM class_metrics ORDER BY iteration, "
+      "class_id");
+  for (const auto& row : class_rows) {
+    ASSERT_TRUE(cq.Step());
+    EXPECT_EQ(std::stoll(row[0]), cq.Int64(0));
+    EXPECT_EQ(std::stoll(row[1]), cq.Int64(1));
+    EXPECT_EQ(std::stoll(row[3]), cq.Int64(2));
+  }
+  const auto object_rows = CsvRows(run / "metrics" / "objects.csv");
+  EXPECT_EQ(object_rows.size(), 7 * world.objects.size());
+  auto oq = database.Prepare(
+      "SELECT iteration, object_id, occupied_with_class, detected FROM object_metrics"
+      " ORDER BY iteration, object_id");
+  for (const auto& row : object_rows) {
+    ASSERT_TRUE(oq.Step());
+    EXPECT_EQ(std::stoll(row[0]), oq.Int64(0));
+    EXPECT_EQ(std::stoll(row[1]), oq.Int64(1));
+    EXPECT_EQ(std::stoll(row[5]), oq.Int64(2));
+    EXPECT_EQ(std::stoll(row[6]), oq.Int64(3));
+  }
+
+  // Without a world: coverage of the map's own box, no objects, no accuracy.
+  fs::rename(run / "world.json", run / "world.json.away");
+  r = RunStage("semexp-metrics", "--run " + run.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no ground truth"), std::string::npos) << r.err;
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM iteration_metrics"), 7);
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM objects"), 0);
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM iteration_metrics WHERE label_accuracy IS NULL"), 7);
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM iteration_metrics WHERE coverage_bounds > 0"), 7);
+  // An explicit world that does not exist is an error.
+  r = RunStage("semexp-metrics", quiet + " --world " + (dir / "nope.json").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("nope.json"), std::string::npos) << r.err;
+}
+
+TEST(Metrics, EmptyRunNamesTheStageToRunFirst) {
+  TempDir dir;
+  fs::create_directories(dir / "run");
+  const CommandResult r = RunStage("semexp-metrics", "--quiet --run " + (dir / "run").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("flight: not found (run semexp-explore or semexp-simulate first)"),
+            std::string::npos)
+      << r.err;
+}
+
+}  // namespace
+}  // namespace semexp
