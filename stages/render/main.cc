@@ -1,0 +1,20 @@
+// semexp-render: map snapshots as figures (DESIGN §3).
+#include "pipeline/app/stage.h"
+#include "pipeline/render/figures.h"
+
+int main(int argc, char** argv) {
+  semexp::render::RenderOptions opts;
+  semexp::app::Stage stage("render",
+                           "Render RUN/map/map.ot and its snapshots with the flown path and "
+                           "viewpoints into RUN/figures/*.png.");
+  CLI::App& cli = stage.cli();
+  cli.add_option("--view", opts.view, "Virtual camera: oblique | top")
+      ->check(CLI::IsMember({"oblique", "top"}));
+  cli.add_option("--width", opts.width, "Image width in pixels");
+  cli.add_option("--height", opts.height, "Image height in pixels");
+  cli.add_option("--snapshots", opts.snapshots, "Also render map/snapshots/*.ot (true|false)");
+  cli.add_option("--path", opts.path, "Draw the flown path and viewpoints (true|false)");
+  return stage.Main(
+      argc, argv, [&] { opts.Check(); },
+      [&](semexp::app::StageContext& ctx) { semexp::render::RenderFigures(opts, ctx); });
+}
