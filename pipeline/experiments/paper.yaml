@@ -1,0 +1,24 @@
+# The paper's experiment (DESIGN §6, the authors' Table 4): one run per configuration and seed.
+# Data, not code: `make paper` (issue 5) generates its make rules from this file, and a cluster
+# workflow engine can schedule the same runs. Every run directory is self-contained.
+format: semexp-experiment/1
+name: paper
+world: data/worlds/paper_house.json
+seeds: [1]                 # `make paper SEEDS=10` uses seeds 1..10 for 95 % intervals
+stages:                    # per run, in order; options as on each stage's command line
+  explore: {iterations: 120}
+  segment: {backend: synthetic}
+  annotate: {}
+  fuse: {fusion: max}
+  replay: {mode: verify}
+  metrics: {}
+  render: {}
+configurations:
+  - {name: volumetric,        explore: {utility: volumetric}}
+  - {name: pure_entropy,      explore: {utility: pure_entropy}}
+  - {name: average_entropy,   explore: {utility: average_entropy}}
+  - {name: occlusion_aware,   explore: {utility: occlusion_aware}}
+  - {name: unobserved_voxels, explore: {utility: unobserved_voxels}}
+  - {name: svv,               explore: {utility: svv}}
+  - {name: svoi,              explore: {utility: svoi}}
+  - {name: svoi_person,       explore: {utility: svoi_person}}
