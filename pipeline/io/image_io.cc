@@ -115,34 +115,34 @@ ImageU16 ReadPng16(const fs::path& path, int channels) {
   return FromMat<uint16_t>(ReadChecked(path, CV_16U, channels));
 }
 
-void WritePng(const fs::path& path, const ImageU8& image) {
+namespace {
+
+// 1 or 3 channels; channel 0 goes to the PNG's red (OpenCV writes BGR).
+template <typename T>
+void WriteImage(const fs::path& path, const Image<T>& image, int cv_depth, const char* bits) {
   if (image.channels != 1 && image.channels != 3) {
-    throw Error(path.string(), "channels", "can only write 1 or 3 channel 8-bit PNGs");
+    throw Error(path.string(), "channels",
+                std::string("can only write 1 or 3 channel ") + bits + " PNGs");
   }
-  cv::Mat mat(image.height, image.width, CV_8UC(image.channels),
-              const_cast<uint8_t*>(image.data.data()));
-  if (image.channels == 3) {
-    cv::Mat bgr;
-    cv::cvtColor(mat, bgr, cv::COLOR_RGB2BGR);
-    WriteMat(path, bgr);
-  } else {
+  const cv::Mat mat(image.height, image.width, CV_MAKETYPE(cv_depth, image.channels),
+                    const_cast<T*>(image.data.data()));
+  if (image.channels == 1) {
     WriteMat(path, mat);
+    return;
   }
+  cv::Mat bgr;
+  cv::cvtColor(mat, bgr, cv::COLOR_RGB2BGR);
+  WriteMat(path, bgr);
+}
+
+}  // namespace
+
+void WritePng(const fs::path& path, const ImageU8& image) {
+  WriteImage(path, image, CV_8U, "8-bit");
 }
 
 void WritePng(const fs::path& path, const ImageU16& image) {
-  if (image.channels != 1 && image.channels != 3) {
-    throw Error(path.string(), "channels", "can only write 1 or 3 channel 16-bit PNGs");
-  }
-  cv::Mat mat(image.height, image.width, CV_16UC(image.channels),
-              const_cast<uint16_t*>(image.data.data()));
-  if (image.channels == 3) {
-    cv::Mat bgr;
-    cv::cvtColor(mat, bgr, cv::COLOR_RGB2BGR);
-    WriteMat(path, bgr);
-  } else {
-    WriteMat(path, mat);
-  }
+  WriteImage(path, image, CV_16U, "16-bit");
 }
 
 }  // namespace semexp::io
