@@ -10,7 +10,8 @@ DEPS := build-essential cmake pkg-config \
         libeigen3-dev libopencv-dev libsqlite3-dev sqlite3 libssl-dev \
         liboctomap-dev octomap-tools libpcl-dev pcl-tools libosmesa6-dev \
         libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
-        libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-onnx
+        libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-onnx \
+        liblzf-dev chromium
 
 .PHONY: all deps configure build test paper demo clean format tidy
 

@@ -16,6 +16,8 @@ semexp_stage(explore semexp_explore)
 semexp_stage(replay semexp_explore)
 semexp_stage(metrics semexp_metrics_stage)
 semexp_stage(render semexp_render_stage)
+semexp_stage(report semexp_report)
+semexp_stage(experiment semexp_experiment)
 
 # `semexp <stage> ...` dispatches to semexp-<stage>.
 add_executable(semexp semexp/main.cc)

@@ -14,7 +14,8 @@ function(semexp_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(module core db io world render segmentation cloud map planner metrics stages)
+foreach(module core db io world render segmentation cloud map planner metrics plot report
+    stages)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
