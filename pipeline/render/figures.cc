@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "pipeline/app/stage.h"
@@ -12,6 +13,7 @@
 #include "pipeline/io/flight.h"
 #include "pipeline/io/image_io.h"
 #include "pipeline/map/map_io.h"
+#include "pipeline/render/plots.h"
 #include "pipeline/render/scene.h"
 #include "pipeline/render/view.h"
 
@@ -69,6 +71,13 @@ std::vector<Figure> ListFigures(const fs::path& map_dir, int last_iteration) {
   return figures;
 }
 
+// The run directory's own name (runs are usually named after their configuration), for titles.
+std::string RunName(const fs::path& run_dir) {
+  fs::path p = fs::absolute(run_dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();  // "runs/svoi/"
+  return p.filename().string();
+}
+
 }  // namespace
 
 ImageU8 OnWhite(const RenderedView& view) {
@@ -99,6 +108,9 @@ void RenderFigures(const RenderOptions& options, app::StageContext& ctx) {
   const int last_iteration = flight.frames.empty() ? 0 : flight.frames.back().iteration;
   std::vector<Figure> figures = ListFigures(map_dir, last_iteration);
   if (!options.snapshots) figures.resize(1);
+  // Read before rendering, so a run without metrics fails at once.
+  std::optional<RunMetrics> metrics;
+  if (options.plots) metrics = ReadRunMetrics(*ctx.db, ctx.run_dir / "run.db");
 
   // One camera for every figure: the final map and the whole path, so snapshots
   // compare.
@@ -142,11 +154,28 @@ void RenderFigures(const RenderOptions& options, app::StageContext& ctx) {
     progress.Tick();
   }
   progress.Done();
+  std::vector<plot::Plot> plots;
+  if (metrics) {
+    plots = RunPlots(*metrics, labels, RunName(ctx.run_dir));
+    for (const plot::Plot& p : plots) {
+      try {
+        plot::WritePlot(staging.path() / "plots", p);
+      } catch (const Error& e) {
+        // Name the file where it would have been published, not the staging directory.
+        std::string file = e.file();
+        const std::string staged = staging.path().string();
+        if (file.rfind(staged, 0) == 0) {
+          file = staging.target().string() + file.substr(staged.size());
+        }
+        throw Error(file, e.field(), e.message());
+      }
+    }
+  }
   staging.Commit();
   ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "flight" / "flight.yaml");
   ctx.run->AddOutputsUnder(ctx.run_dir / "figures");
-  ctx.Log("rendered " + std::to_string(figures.size()) + " figures into " +
-          (ctx.run_dir / "figures").string());
+  ctx.Log("rendered " + std::to_string(figures.size()) + " figures and " +
+          std::to_string(plots.size()) + " plots into " + (ctx.run_dir / "figures").string());
 }
 
 }  // namespace semexp::render

@@ -18,6 +18,9 @@ struct RenderOptions {
   int height = 1200;             // image height in pixels
   bool snapshots = true;         // also render every RUN/map/snapshots/iter_NNNN.ot
   bool path = true;              // draw the flown path and the viewpoint arrows
+  // Also plot run.db's metrics (coverage, voxel types, classes) into figures/plots/ with
+  // gnuplot; needs semexp-metrics to have run.
+  bool plots = true;
 
   // Throws UsageError naming the option.
   void Check() const;
@@ -29,8 +32,9 @@ ImageU8 OnWhite(const RenderedView& view);
 
 // Renders RUN/map/map.ot → RUN/figures/map.png and every snapshot iter_NNNN.ot
 // → RUN/figures/snapshot_iter_NNNN.png (path up to that iteration), all from
-// one camera framing the final map and the whole path, atomically (the figures
-// directory is replaced).
+// one camera framing the final map and the whole path, and (options.plots) the
+// metric plots into RUN/figures/plots/, atomically (the figures directory is
+// replaced).
 void RenderFigures(const RenderOptions& options, app::StageContext& ctx);
 
 }  // namespace semexp::render

@@ -6,7 +6,7 @@ int main(int argc, char** argv) {
   semexp::render::RenderOptions opts;
   semexp::app::Stage stage("render",
                            "Render RUN/map/map.ot and its snapshots with the flown path and "
-                           "viewpoints into RUN/figures/*.png.");
+                           "viewpoints into RUN/figures/*.png, and plot the run's metrics.");
   CLI::App& cli = stage.cli();
   cli.add_option("--view", opts.view, "Virtual camera: oblique | top")
       ->check(CLI::IsMember({"oblique", "top"}));
@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   cli.add_option("--height", opts.height, "Image height in pixels");
   cli.add_option("--snapshots", opts.snapshots, "Also render map/snapshots/*.ot (true|false)");
   cli.add_option("--path", opts.path, "Draw the flown path and viewpoints (true|false)");
+  cli.add_option("--plots", opts.plots,
+                 "Also plot run.db's metrics into RUN/figures/plots/ with gnuplot (true|false)");
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
       [&](semexp::app::StageContext& ctx) { semexp::render::RenderFigures(opts, ctx); });
