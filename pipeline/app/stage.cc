@@ -15,15 +15,17 @@ void StageContext::Log(const std::string& line) const {
   if (!quiet) std::cerr << "semexp-" << stage << ": " << line << "\n";
 }
 
-Stage::Stage(std::string name, std::string description)
-    : name_(std::move(name)), app_(std::move(description), "semexp-" + name_) {
+Stage::Stage(std::string name, std::string description, WorkDir dir)
+    : name_(std::move(name)),
+      dir_(std::move(dir)),
+      app_(std::move(description), "semexp-" + name_) {
   // --help shows every option with its default (DESIGN §3).
   app_.option_defaults()->always_capture_default();
   app_.config_formatter(MakeYamlConfig());
   app_.allow_config_extras(CLI::config_extras_mode::error);
   app_.set_config("--config", "", "YAML file of stage options (command line wins)");
   app_.set_version_flag("--version", "semexp " + Version());
-  app_.add_option("--run", common_.run_dir, "Run directory (created if missing)")->required();
+  app_.add_option(dir_.flag, common_.run_dir, dir_.help)->required();
   app_.add_flag("--quiet", common_.quiet, "No informational messages");
   app_.add_option("--progress", common_.progress, "Progress bar on stderr: auto|always|never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
@@ -57,7 +59,7 @@ int Stage::Main(int argc, char** argv, const std::function<void()>& check,
   ctx.progress = ParseProgressMode(common_.progress);
   try {
     EnsureWritableDir(ctx.run_dir);
-    db::Database database = db::Database::Open(ctx.run_dir / "run.db");
+    db::Database database = db::Database::Open(ctx.run_dir / dir_.db_file);
     db::StageRun stage_run(
         database, ctx.run_dir,
         {name_, Version(), JoinCommandLine(argc, argv), OptionsJson(app_).dump()});

@@ -42,9 +42,17 @@ struct StageContext {
 //   Stage stage("simulate", "Render a flight along given poses");
 //   stage.cli().add_option("--world", opts.world, "...")->required();
 //   return stage.Main(argc, argv, [&] { opts.Check(); }, [&](StageContext& ctx) { ... });
+// Where a stage works: its directory option and the database in it (semexp-report works in
+// reports/NAME with --out and records itself in report.db).
+struct WorkDir {
+  std::string flag = "--run";
+  std::string help = "Run directory (created if missing)";
+  std::string db_file = "run.db";
+};
+
 class Stage {
  public:
-  Stage(std::string name, std::string description);
+  Stage(std::string name, std::string description, WorkDir dir = {});
 
   CLI::App& cli() { return app_; }
   const CommonOptions& common() const { return common_; }
@@ -54,6 +62,7 @@ class Stage {
 
  private:
   std::string name_;
+  WorkDir dir_;
   CLI::App app_;
   CommonOptions common_;
 };

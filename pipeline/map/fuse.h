@@ -1,9 +1,16 @@
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include "pipeline/map/integrator.h"
 
+namespace semexp::db {
+class Database;
+}
+namespace CLI {
+class App;
+}
 namespace semexp::app {
 struct StageContext;
 }
@@ -22,6 +29,14 @@ struct FuseOptions {
   // Applies `fusion` and `compat` to `integrator`; throws UsageError naming the option.
   void Check();
 };
+
+// Adds every fuse option to `cli` (shared by semexp-fuse and semexp-metrics, which re-fuses with
+// the options the run's fuse recorded).
+void AddFuseOptions(CLI::App& cli, FuseOptions& options);
+
+// The options of the run's last successful semexp-fuse, checked; throws Error naming run.db and
+// what to run first when there is none.
+FuseOptions RecordedFuseOptions(db::Database& database, const std::filesystem::path& run_dir);
 
 // Fuses RUN/clouds (frame order of RUN/flight) into RUN/map/{map.ot, map.bt, map_color.ot,
 // snapshots/}, atomically, recording semantic updates in run.db.

@@ -2,6 +2,10 @@
 
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
 
 #include <bitset>
 #include <fstream>
@@ -29,12 +33,24 @@ void WriteStructure(const SemanticOcTree& tree, const SemanticOcTreeNode* node, 
   }
 }
 
-// OctoMap reports progress ("Reading octree type ...", "done.") on std::cout/std::cerr; a stage's
-// streams are for its own messages, so map I/O runs with them silenced.
+// OctoMap reports progress ("Reading octree type ...", "done.") on std::cout/std::cerr and, from
+// its compiled library, with fprintf(stderr); a stage's streams are for its own messages, so map
+// I/O runs with all of them silenced (stages are single-threaded around map I/O).
 class QuietOctomap {
  public:
-  QuietOctomap() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {}
+  QuietOctomap() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {
+    std::fflush(stderr);
+    saved_fd_ = ::dup(STDERR_FILENO);
+    const int null_fd = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_fd_ >= 0 && null_fd >= 0) ::dup2(null_fd, STDERR_FILENO);
+    if (null_fd >= 0) ::close(null_fd);
+  }
   ~QuietOctomap() {
+    std::fflush(stderr);
+    if (saved_fd_ >= 0) {
+      ::dup2(saved_fd_, STDERR_FILENO);
+      ::close(saved_fd_);
+    }
     std::cout.rdbuf(out_);
     std::cerr.rdbuf(err_);
   }
@@ -47,6 +63,7 @@ class QuietOctomap {
   } null_;
   std::streambuf* out_;
   std::streambuf* err_;
+  int saved_fd_ = -1;
 };
 
 template <typename Target>

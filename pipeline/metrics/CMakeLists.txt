@@ -5,5 +5,6 @@ semexp_warnings(semexp_metrics)
 
 # semexp-metrics's stage logic (re-fuses RUN/clouds, writes run.db and RUN/metrics/).
 add_library(semexp_metrics_stage STATIC metrics_stage.cc)
-target_link_libraries(semexp_metrics_stage PUBLIC semexp_metrics semexp_app semexp_cloud semexp_io)
+target_link_libraries(semexp_metrics_stage
+  PUBLIC semexp_metrics semexp_app semexp_cloud semexp_io semexp_fuse)
 semexp_warnings(semexp_metrics_stage)

@@ -14,6 +14,7 @@
 #include "pipeline/core/progress.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
+#include "pipeline/map/fuse.h"
 #include "pipeline/map/integrator.h"
 
 namespace semexp::metrics {
@@ -171,7 +172,8 @@ void Metrics(const MetricsOptions& options, app::StageContext& ctx) {
           "not found (run semexp-annotate first)");
   Require(!flight.frames.empty(), flight_dir.string(), "", "no frames");
   const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
-  map::IntegratorOptions integrator;  // the defaults, as semexp-fuse runs
+  // The map is measured as the run's fuse built it: same options, same frames.
+  map::IntegratorOptions integrator = map::RecordedFuseOptions(*ctx.db, ctx.run_dir).integrator;
   integrator.num_classes = static_cast<int>(labels.size());
   integrator.Check();
 

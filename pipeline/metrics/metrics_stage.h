@@ -19,7 +19,7 @@ struct MetricsOptions {
   void Check() const;
 };
 
-// Re-fuses RUN/clouds (default IntegratorOptions, frame order of RUN/flight) and measures the map
+// Re-fuses RUN/clouds (with the options of the run's last semexp-fuse, frame order of RUN/flight) and measures the map
 // after every iteration against the world: run.db objects, iteration_metrics, class_metrics,
 // object_metrics (replaced in one transaction) and RUN/metrics/{iterations,classes,objects}.csv.
 void Metrics(const MetricsOptions& options, app::StageContext& ctx);

@@ -108,6 +108,9 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--utility", o.utility,
                  "volumetric | pure_entropy | average_entropy | occlusion_aware | "
                  "unobserved_voxels | svv | svoi | svoi_person");
+  cli.add_option("--name", o.name,
+                 "Configuration name in reports (runs of one name are seeds of one row; "
+                 "default: the utility)");
   cli.add_option("--interest", o.interest, "SVOI interest classes by name (default: all)")
       ->delimiter(',');
   cli.add_option("--iterations", o.iterations, "Planning iterations after the take-off turn");

@@ -21,6 +21,7 @@ namespace semexp::planner {
 struct ExploreOptions {
   std::string world;                   // world JSON
   std::string utility = "volumetric";  // one of the seven, or svoi_person
+  std::string name;  // the run's configuration name in reports; empty = the utility's name
   std::vector<std::string> interest;   // SVOI interest classes by name (empty = all)
   int iterations = 120;                // planning iterations after the take-off turn
   uint64_t seed = 1;                   // the run's one seed: planner samples (per iteration)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "pipeline/app/recorded.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/cloud/cloud.h"
 #include "pipeline/core/error.h"
@@ -24,37 +25,14 @@ namespace {
 // The options the run's last successful explore recorded, parsed by explore's own CLI; the
 // world is the run's copy (RUN/world.json), so the run directory is all replay needs.
 ExploreOptions RecordedOptions(db::Database& database, const fs::path& run_dir) {
-  auto q = database.Prepare(
-      "SELECT options_json FROM stage_runs WHERE stage = 'explore' AND status = 'ok' "
-      "ORDER BY id DESC LIMIT 1");
-  Require(q.Step(), (run_dir / "run.db").string(), "stage_runs",
+  const std::optional<nlohmann::json> recorded = app::RecordedOptionsJson(database, "explore");
+  Require(recorded.has_value(), (run_dir / "run.db").string(), "stage_runs",
           "no successful semexp-explore run recorded (replay needs an explored run)");
-  const nlohmann::json recorded = nlohmann::json::parse(q.Text(0));
-  std::vector<std::string> args = {"semexp-explore"};
-  for (const auto& [key, value] : recorded.items()) {
-    if (key == "run" || key == "quiet" || key == "progress" || key == "world") continue;
-    if (value.is_array()) {
-      if (value.empty()) continue;
-      args.push_back("--" + key);
-      for (const auto& v : value) args.push_back(v.get<std::string>());
-    } else if (!value.get<std::string>().empty()) {
-      args.push_back("--" + key);
-      args.push_back(value.get<std::string>());
-    }
-  }
-  args.push_back("--world");
-  args.push_back((run_dir / "world.json").string());
   ExploreOptions options;
   CLI::App cli;
   AddExploreOptions(cli, options);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  try {
-    cli.parse(static_cast<int>(argv.size()), argv.data());
-  } catch (const CLI::ParseError& e) {
-    throw Error((run_dir / "run.db").string(), "stage_runs.options_json",
-                std::string("recorded explore options do not parse: ") + e.what());
-  }
+  app::ParseRecordedOptions(*recorded, cli, {"world"}, run_dir / "run.db", "explore",
+                            {"--world", (run_dir / "world.json").string()});
   options.Check();
   return options;
 }

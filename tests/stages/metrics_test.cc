@@ -63,9 +63,20 @@ TEST(Metrics, SmallExploredRun) {
       << r.err;
   ASSERT_EQ(RunStage("semexp-segment", quiet).exit_code, 0);
   ASSERT_EQ(RunStage("semexp-annotate", quiet).exit_code, 0);
+  // Before fuse there is no map (and no fuse options to measure it with).
+  r = RunStage("semexp-metrics", quiet);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no successful semexp-fuse run recorded (run semexp-fuse first)"),
+            std::string::npos)
+      << r.err;
+  // The map is measured as fuse built it: a shorter carve range means fewer free voxels.
+  ASSERT_EQ(RunStage("semexp-fuse", quiet + " --carve-range 1.5").exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-metrics", quiet).exit_code, 0);
+  const int64_t free_short = Count(run, "SELECT free FROM iteration_metrics WHERE iteration = 6");
   ASSERT_EQ(RunStage("semexp-fuse", quiet).exit_code, 0);
   r = RunStage("semexp-metrics", quiet);
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(free_short, Count(run, "SELECT free FROM iteration_metrics WHERE iteration = 6"));
   // Twice: the second run replaces the first's rows.
   r = RunStage("semexp-metrics", quiet);
   ASSERT_EQ(r.exit_code, 0) << r.err;
