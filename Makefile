@@ -11,9 +11,9 @@ DEPS := build-essential cmake pkg-config \
         liboctomap-dev octomap-tools libpcl-dev pcl-tools libosmesa6-dev \
         libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
         libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-onnx \
-        liblzf-dev chromium
+        liblzf-dev chromium fontconfig fonts-dejavu-core
 
-.PHONY: all deps configure build test paper demo clean format tidy
+.PHONY: all deps configure build test paper compat demo clean format tidy
 
 all: build
 
@@ -40,9 +40,31 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# Until the paper experiment lands (issue 5), `make paper` runs the demo: a short simulated flight
-# through the paper's house, mapped by the offline chain (segment, annotate, fuse).
-paper: demo
+# The paper's experiment (pipeline/experiments/paper.yaml): make rules are generated from the
+# experiment file, then run; every run is runs/paper/CONFIG/seed_N, the report reports/paper/.
+# `make paper SEEDS=10` runs seeds 1..10 for 95 % intervals; a second `make paper` redoes
+# nothing that is up to date. The runs go JOBS (2) at a time unless make -jN says otherwise.
+SEEDS ?=
+RUNS  ?= runs
+EXPERIMENTS := $(BUILD)/experiments
+
+# $(call experiment,NAME,FILES): generate $(EXPERIMENTS)/NAME.mk from FILES and make it.
+define experiment
+	@mkdir -p $(EXPERIMENTS)
+	$(BIN)/semexp-experiment make $(2) --bin $(BIN) --runs-root $(RUNS) \
+	  --report reports/$(1) $(if $(SEEDS),--seeds $(SEEDS)) --out $(EXPERIMENTS)/$(1).mk
+	@start=$$(date +%s); \
+	case "$$MAKEFLAGS" in *jobserver*) jobs= ;; *) jobs=-j$(JOBS) ;; esac; \
+	$(MAKE) --no-print-directory $$jobs -f $(EXPERIMENTS)/$(1).mk all && \
+	echo "semexp: $(1): reports/$(1)/index.html ($$(( $$(date +%s) - start )) s)"
+endef
+
+paper: build
+	$(call experiment,paper,pipeline/experiments/paper.yaml)
+
+# The authors'-code variants (seed-code notes) beside the paper's runs, in one report.
+compat: build
+	$(call experiment,compat,pipeline/experiments/paper.yaml pipeline/experiments/compat.yaml)
 
 DEMO_RUN ?= runs/demo
 demo: build

@@ -1,0 +1,160 @@
+#include "pipeline/report/figures.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include "pipeline/plot/plot.h"
+#include "pipeline/report/stats.h"
+
+namespace semexp::report {
+namespace {
+
+double Coverage(const RunData& run, size_t i, const void*) {
+  return 100.0 * run.iterations[i].coverage_bounds;
+}
+
+double ClassVoxels(const RunData& run, size_t i, const void* arg) {
+  const auto& name = *static_cast<const std::string*>(arg);
+  const auto it = run.class_voxels.find(name);
+  return it == run.class_voxels.end() ? 0.0 : static_cast<double>(it->second[i]);
+}
+
+// A class name as a file-name part.
+std::string Slug(const std::string& s) {
+  std::string out = s;
+  for (char& c : out) {
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '-') c = '_';
+  }
+  return out;
+}
+
+bool HasInterest(const Group& g) { return !g.runs.front()->interest.empty(); }
+
+plot::Series SeriesOf(const Group& g, const MeanSeries& m, double y_max) {
+  plot::Series s;
+  s.title = GroupLabel(g);
+  s.x = m.x;
+  s.y = m.mean;
+  if (g.runs.size() > 1) {
+    // Counts and percentages are never negative (nor coverage above 100 %): a band past the
+    // axis range would only be clipped badly.
+    for (size_t i = 0; i < m.x.size(); ++i) {
+      s.y_low.push_back(std::max(m.low[i], 0.0));
+      s.y_high.push_back(std::min(m.high[i], y_max));
+    }
+  }
+  s.dashed = g.compat == "seed-code";
+  return s;
+}
+
+}  // namespace
+
+std::string GroupLabel(const Group& group) {
+  return group.compat == "seed-code" ? group.configuration + " (seed code)" : group.configuration;
+}
+
+MeanSeries MeanOverRuns(const Group& group,
+                        double (*value)(const RunData& run, size_t index, const void* arg),
+                        const void* arg) {
+  int first = group.runs.front()->iterations.front().iteration;
+  int last = first;
+  for (const RunData* run : group.runs) {
+    first = std::min(first, run->iterations.front().iteration);
+    last = std::max(last, run->iterations.back().iteration);
+  }
+  MeanSeries m;
+  for (int it = first; it <= last; ++it) {
+    std::vector<double> values;
+    for (const RunData* run : group.runs) {
+      // The run's last row at or before this iteration (iterations are ascending).
+      const auto& rows = run->iterations;
+      const auto after = std::upper_bound(rows.begin(), rows.end(), it,
+                                          [](int v, const auto& r) { return v < r.iteration; });
+      if (after == rows.begin()) continue;
+      values.push_back(value(*run, static_cast<size_t>(after - rows.begin() - 1), arg));
+    }
+    if (values.empty()) continue;
+    const Summary s = Summarize(values);
+    m.x.push_back(it);
+    m.mean.push_back(s.mean);
+    m.low.push_back(s.mean - s.half_width);
+    m.high.push_back(s.mean + s.half_width);
+  }
+  return m;
+}
+
+std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
+                                              const std::vector<Group>& groups,
+                                              const std::vector<std::string>& classes) {
+  std::vector<FigureRef> out;
+  const bool any_interest = std::any_of(groups.begin(), groups.end(), HasInterest);
+  const bool several_seeds =
+      std::any_of(groups.begin(), groups.end(), [](const Group& g) { return g.runs.size() > 1; });
+  const std::string band = several_seeds ? " Bands: 95 % interval over seeds." : "";
+
+  auto coverage_plot = [&](const std::string& name, const std::string& title, bool all) {
+    plot::Plot p;
+    p.name = name;
+    p.title = title;
+    p.xlabel = "iteration";
+    p.ylabel = "volumetric coverage (%)";
+    p.ymin = 0;
+    p.ymax = 100;
+    for (const Group& g : groups) {
+      if (all || !HasInterest(g))
+        p.series.push_back(SeriesOf(g, MeanOverRuns(g, Coverage, nullptr), 100.0));
+    }
+    plot::WritePlot(dir, p);
+  };
+  auto class_plot = [&](const std::string& name, const std::string& cls, bool all) {
+    plot::Plot p;
+    p.name = name;
+    p.title = "Voxels labelled " + cls;
+    p.xlabel = "iteration";
+    p.ylabel = "occupied voxels of class " + cls;
+    p.ymin = 0;
+    p.key = "top left";
+    for (const Group& g : groups) {
+      if (all || !HasInterest(g)) {
+        p.series.push_back(SeriesOf(g, MeanOverRuns(g, ClassVoxels, &cls), HUGE_VAL));
+      }
+    }
+    plot::WritePlot(dir, p);
+  };
+
+  coverage_plot("fig13_coverage", "Volumetric coverage", false);
+  out.push_back({"Fig. 13", "fig13_coverage",
+                 "Volumetric coverage of the bounds box vs iteration, every configuration "
+                 "without an object of interest." +
+                     band});
+  const char* panel = "abcdefghijklmnopqrstuvwxyz";
+  for (size_t c = 0; c < classes.size(); ++c) {
+    const std::string name = "fig14" + std::string(1, panel[c % 26]) + "_" + Slug(classes[c]);
+    class_plot(name, classes[c], false);
+    out.push_back({"Fig. 14" + std::string(1, panel[c % 26]), name,
+                   "Occupied voxels fused to class " + classes[c] + " vs iteration." + band});
+  }
+  if (any_interest) {
+    coverage_plot("fig15_coverage_interest", "Volumetric coverage (with objects of interest)",
+                  true);
+    out.push_back({"Fig. 15", "fig15_coverage_interest",
+                   "Volumetric coverage vs iteration, all configurations including those with "
+                   "an object of interest." +
+                       band});
+    std::set<std::string> interest;
+    for (const Group& g : groups)
+      interest.insert(g.runs.front()->interest.begin(), g.runs.front()->interest.end());
+    for (const std::string& cls : interest) {
+      const std::string name = "fig16_" + Slug(cls);
+      class_plot(name, cls, true);
+      out.push_back({"Fig. 16", name,
+                     "Occupied voxels of the object of interest (" + cls +
+                         ") vs iteration, all configurations." + band});
+    }
+  }
+  return out;
+}
+
+}  // namespace semexp::report

@@ -1,0 +1,202 @@
+#include "pipeline/report/html.h"
+
+#include <array>
+#include <cstdio>
+
+#include "pipeline/plot/plot.h"
+
+namespace semexp::report {
+namespace {
+
+constexpr const char* kStyle = R"(
+body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; margin: 2em auto; max-width: 72em;
+       color: #222; line-height: 1.4; padding: 0 1em; }
+h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
+table { border-collapse: collapse; margin: 1em 0; font-size: .95em; }
+th, td { border-bottom: 1px solid #ddd; padding: .3em .7em; text-align: right; }
+th:first-child, td:first-child { text-align: left; }
+th { background: #f3f3f3; }
+.figs { display: flex; flex-wrap: wrap; gap: 1.5em; }
+figure { margin: 0; flex: 1 1 30em; max-width: 100%; }
+figure img { width: 100%; border: 1px solid #eee; }
+figcaption { font-size: .9em; color: #444; }
+.maps figure { flex: 1 1 22em; }
+.agree { color: #1a7f37; } .disagree { color: #b3261e; }
+pre { background: #f6f6f6; padding: .6em; overflow-x: auto; font-size: .85em; }
+code { font-size: .9em; } .status { color: #666; font-size: .85em; }
+)";
+
+// Counts loaded images once the page has loaded (a headless browser reads #figure-status).
+constexpr const char* kScript = R"(
+window.addEventListener('load', function () {
+  var imgs = document.images, ok = 0;
+  for (var i = 0; i < imgs.length; ++i) if (imgs[i].complete && imgs[i].naturalWidth > 0) ++ok;
+  document.getElementById('figure-status').textContent =
+      'figures loaded: ' + ok + ' of ' + imgs.length;
+});
+)";
+
+std::string Fixed(double v, int decimals) {
+  std::array<char, 64> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.*f", decimals, v);
+  return buf.data();
+}
+
+std::string Td(const std::string& s) { return "<td>" + HtmlEscape(s) + "</td>"; }
+
+std::string TableSection(const IndexPage& page) {
+  bool any_ref = false;
+  for (const Table4Row& r : page.table) any_ref = any_ref || r.reference.has_value();
+  std::string h =
+      "<h2 id=\"table4\">Table 4</h2>\n<table>\n<tr><th>configuration</th>"
+      "<th>seeds</th><th>coverage (%)</th><th>detected objects</th>"
+      "<th>sufficiently labelled</th>";
+  if (any_ref)
+    h += "<th>paper: coverage (%)</th><th>paper: detected</th><th>paper: sufficient</th>";
+  h += "</tr>\n";
+  for (const Table4Row& r : page.table) {
+    const int count_decimals = r.seeds > 1 ? 1 : 0;
+    h += "<tr>" + Td(r.compat == "seed-code" ? r.configuration + " (seed code)" : r.configuration) +
+         Td(std::to_string(r.seeds)) + Td(FormatSummary(r.coverage_percent, 1)) +
+         Td(FormatSummary(r.detected, count_decimals) + " / " + std::to_string(r.objects)) +
+         Td(FormatSummary(r.sufficiently_labelled, count_decimals));
+    if (any_ref) {
+      if (r.reference) {
+        h += Td(Fixed(r.reference->coverage_percent, 1)) +
+             Td(std::to_string(r.reference->detected)) +
+             Td(std::to_string(r.reference->sufficiently_labelled));
+      } else {
+        h += "<td></td><td></td><td></td>";
+      }
+    }
+    h += "</tr>\n";
+  }
+  h += "</table>\n<p>Coverage: (free + occupied) / all voxels of the world's bounds box after the "
+       "last iteration. With several seeds: mean ± 95 % interval (Student t). Also as "
+       "<a href=\"table4.md\">Markdown</a>, <a href=\"table4.tex\">LaTeX</a> (booktabs), "
+       "<a href=\"table4.csv\">CSV</a>.";
+  if (!page.reference.empty()) h += " Paper columns: " + HtmlEscape(page.reference) + ".";
+  return h + "</p>\n";
+}
+
+std::string FindingsSection(const IndexPage& page) {
+  if (page.findings.empty()) return "";
+  std::string h = "<h2 id=\"findings\">The paper's claims, checked on these runs</h2>\n<ul>\n";
+  for (const Finding& f : page.findings) {
+    h += std::string("<li class=\"") + (f.agrees ? "agree" : "disagree") + "\">" +
+         (f.agrees ? "&#10003; agrees: " : "&#10007; disagrees: ") + HtmlEscape(f.claim) +
+         " &mdash; <span style=\"color:#222\">" + HtmlEscape(f.ours) + "</span></li>\n";
+  }
+  return h + "</ul>\n";
+}
+
+std::string FigureLinks(const std::string& name) {
+  std::string h;
+  for (const std::string& f : plot::PlotFiles(name)) {
+    const std::string ext = f.substr(f.rfind('.') + 1);
+    h += " <a href=\"figures/" + HtmlEscape(f) + "\">" + ext + "</a>";
+  }
+  return h;
+}
+
+std::string FiguresSection(const IndexPage& page) {
+  std::string h =
+      "<h2 id=\"maps\">Fig. 12 &mdash; maps after the last iteration</h2>\n"
+      "<p>Occupied voxels in ADE20K class colours, the flown path and the "
+      "viewpoints.</p>\n<div class=\"figs maps\">\n";
+  for (const MapFigure& m : page.maps) {
+    h += "<figure><a href=\"" + HtmlEscape(m.path) + "\"><img src=\"" + HtmlEscape(m.path) +
+         "\" alt=\"map " + HtmlEscape(m.label) + "\"></a><figcaption>" + HtmlEscape(m.label) +
+         "</figcaption></figure>\n";
+  }
+  h += "</div>\n<h2 id=\"plots\">Figs. 13&ndash;16 &mdash; coverage and voxels per class</h2>\n"
+       "<div class=\"figs\">\n";
+  for (const FigureRef& f : page.figures) {
+    h += "<figure><img src=\"figures/" + HtmlEscape(f.name) + ".png\" alt=\"" + HtmlEscape(f.id) +
+         "\"><figcaption><b>" + HtmlEscape(f.id) + "</b> " + HtmlEscape(f.caption) +
+         FigureLinks(f.name) + "</figcaption></figure>\n";
+  }
+  return h + "</div>\n";
+}
+
+std::string RunsSection(const IndexPage& page) {
+  std::string h =
+      "<h2 id=\"runs\">Runs and provenance</h2>\n<table>\n<tr><th>configuration</th>"
+      "<th>seed</th><th>run directory</th><th>utility</th><th>fusion</th>"
+      "<th>world</th><th>iterations</th><th>coverage (%)</th><th>detected</th>"
+      "<th>sufficient</th></tr>\n";
+  for (const RunData* r : page.runs) {
+    h += "<tr>" + Td(r->configuration + (r->compat == "seed-code" ? " (seed code)" : "")) +
+         Td(std::to_string(r->seed)) + Td(r->dir.string()) + Td(r->utility) + Td(r->fusion) +
+         Td(r->world_name) + Td(std::to_string(r->iterations.back().iteration)) +
+         Td(Fixed(100.0 * r->iterations.back().coverage_bounds, 1)) +
+         Td(std::to_string(r->detected()) + " / " + std::to_string(r->objects.size())) +
+         Td(std::to_string(r->sufficiently_labelled())) + "</tr>\n";
+  }
+  h += "</table>\n";
+  for (const RunData* r : page.runs) {
+    h += "<details><summary><code>" + HtmlEscape(r->dir.string()) +
+         "</code>: stages, options, "
+         "hashes</summary>\n<table>\n<tr><th>stage</th><th>version</th><th>started (UTC)</th>"
+         "<th>wall (s)</th><th>peak RSS (MiB)</th><th>command line</th></tr>\n";
+    for (const StageRow& s : r->stages) {
+      h += "<tr>" + Td(s.stage) + Td(s.version) + Td(s.started_at) + Td(Fixed(s.wall_seconds, 1)) +
+           Td(Fixed(s.peak_rss_mb, 0)) + "<td style=\"text-align:left\"><code>" +
+           HtmlEscape(s.command_line) + "</code></td></tr>\n";
+    }
+    h += "</table>\n<table>\n<tr><th>file</th><th>sha256</th></tr>\n";
+    for (const Fingerprint& f : r->fingerprints) {
+      h += "<tr>" + Td(f.path) + "<td><code>" + HtmlEscape(f.sha256) + "</code></td></tr>\n";
+    }
+    h += "</table>\n";
+    for (const StageRow& s : r->stages) {
+      h += "<p>" + HtmlEscape(s.stage) + " options:</p><pre>" + HtmlEscape(s.options_json) +
+           "</pre>\n";
+    }
+    h += "</details>\n";
+  }
+  return h;
+}
+
+}  // namespace
+
+std::string HtmlEscape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string RenderIndex(const IndexPage& page) {
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+                  HtmlEscape(page.title) + "</title>\n<style>" + kStyle + "</style>\n<script>" +
+                  kScript + "</script>\n</head>\n<body>\n<h1>" + HtmlEscape(page.title) + "</h1>\n";
+  h += "<p>Generated by semexp " + HtmlEscape(page.version) + " from " +
+       std::to_string(page.runs.size()) + " runs in " + std::to_string(page.table.size()) +
+       " configurations. Every figure links its PNG, SVG, PDF, data and gnuplot script.</p>\n"
+       "<p class=\"status\" id=\"figure-status\">figures loading</p>\n";
+  h += TableSection(page) + FindingsSection(page) + FiguresSection(page) + RunsSection(page);
+  return h + "</body>\n</html>\n";
+}
+
+}  // namespace semexp::report

@@ -1,0 +1,44 @@
+#pragma once
+
+// index.html of a report: one self-contained page (relative links only) that shows the tables,
+// figures, findings and each run's provenance. A small inline script counts the images that
+// loaded into #figure-status, so a headless browser can check the page.
+
+#include <string>
+#include <vector>
+
+#include "pipeline/report/figures.h"
+#include "pipeline/report/run_data.h"
+#include "pipeline/report/table4.h"
+
+namespace semexp::report {
+
+// A claim of the paper checked against these runs.
+struct Finding {
+  std::string claim;  // what the paper says
+  std::string ours;   // what these runs show
+  bool agrees = false;
+};
+
+struct MapFigure {
+  std::string label;  // "svoi, seed 1"
+  std::string path;   // relative to the report directory
+};
+
+struct IndexPage {
+  std::string title;
+  std::string version;    // semexp version that wrote the report
+  std::string reference;  // where the reference values come from ("" = none)
+  std::vector<Table4Row> table;
+  std::vector<Finding> findings;
+  std::vector<FigureRef> figures;  // in figures/
+  std::vector<MapFigure> maps;     // Fig. 12
+  std::vector<const RunData*> runs;
+};
+
+std::string RenderIndex(const IndexPage& page);
+
+// &, <, >, " and ' as entities.
+std::string HtmlEscape(const std::string& s);
+
+}  // namespace semexp::report

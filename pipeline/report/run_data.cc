@@ -1,0 +1,199 @@
+#include "pipeline/report/run_data.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
+#include "pipeline/core/labels.h"
+#include "pipeline/db/database.h"
+#include "pipeline/io/flight.h"
+
+namespace semexp::report {
+namespace {
+
+// Stages in pipeline order, for the provenance table.
+const std::vector<std::string> kStageOrder = {"simulate", "import", "explore", "segment",
+                                              "annotate", "fuse",   "replay",  "metrics",
+                                              "render",   "report", "audit"};
+
+std::string JsonString(const nlohmann::json& j, const std::string& key) {
+  const auto it = j.find(key);
+  if (it == j.end()) return "";
+  return it->is_string() ? it->get<std::string>() : it->dump();
+}
+
+void ReadStages(db::Database& db, RunData& run) {
+  auto q = db.Prepare(
+      "SELECT stage, version, command_line, options_json, started_at, coalesce(wall_seconds, 0),"
+      " coalesce(peak_rss_mb, 0) FROM stage_runs s WHERE status = 'ok' AND id = (SELECT max(id)"
+      " FROM stage_runs t WHERE t.stage = s.stage AND t.status = 'ok')");
+  while (q.Step()) {
+    StageRow row;
+    row.stage = q.Text(0);
+    row.version = q.Text(1);
+    row.command_line = q.Text(2);
+    row.options_json = q.Text(3);
+    row.started_at = q.Text(4);
+    row.wall_seconds = q.Double(5);
+    row.peak_rss_mb = q.Double(6);
+    run.stages.push_back(std::move(row));
+  }
+  auto rank = [](const std::string& s) {
+    return std::find(kStageOrder.begin(), kStageOrder.end(), s) - kStageOrder.begin();
+  };
+  std::sort(run.stages.begin(), run.stages.end(),
+            [&](const StageRow& a, const StageRow& b) { return rank(a.stage) < rank(b.stage); });
+}
+
+void ReadConfiguration(RunData& run) {
+  for (const StageRow& s : run.stages) {
+    const nlohmann::json options = nlohmann::json::parse(s.options_json);
+    if (s.stage == "explore") {
+      run.utility = JsonString(options, "utility");
+      run.compat = JsonString(options, "compat");
+      run.configuration = JsonString(options, "name");
+      const std::string seed = JsonString(options, "seed");
+      run.seed = seed.empty() ? 0 : std::stoll(seed);
+      if (const auto it = options.find("interest"); it != options.end() && it->is_array()) {
+        for (const auto& c : *it) run.interest.push_back(c.get<std::string>());
+      }
+      if (run.interest.empty() && run.utility == "svoi_person") run.interest = {"person"};
+    } else if (s.stage == "fuse") {
+      run.fusion = JsonString(options, "fusion");
+    }
+  }
+  if (run.configuration.empty()) run.configuration = run.utility;
+  if (run.configuration.empty()) run.configuration = run.dir.filename().string();
+}
+
+void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
+  auto it = db.Prepare(
+      "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
+      " occupied_low_conf, occupied_high_conf, unknown FROM iteration_metrics ORDER BY iteration");
+  while (it.Step()) {
+    IterationRow r;
+    r.iteration = static_cast<int>(it.Int64(0));
+    r.coverage_bounds = it.Double(1);
+    r.coverage_observable = it.Double(2);
+    r.free = it.Int64(3);
+    r.occupied_unlabelled = it.Int64(4);
+    r.occupied_low_conf = it.Int64(5);
+    r.occupied_high_conf = it.Int64(6);
+    r.unknown = it.Int64(7);
+    run.iterations.push_back(r);
+  }
+  Require(!run.iterations.empty(), db_file, "iteration_metrics",
+          "empty (run semexp-metrics first)");
+
+  const LabelSet labels = LabelSet::LoadNamed(io::ReadFlight(run.dir / "flight").label_set);
+  auto cl = db.Prepare(
+      "SELECT iteration, class_id, occupied_voxels FROM class_metrics ORDER BY class_id, "
+      "iteration");
+  const int first = run.iterations.front().iteration;
+  while (cl.Step()) {
+    const int64_t i = cl.Int64(0) - first;
+    const int id = static_cast<int>(cl.Int64(1));
+    if (i < 0 || i >= static_cast<int64_t>(run.iterations.size())) continue;
+    const std::string name = labels.Contains(id) ? labels.at(id).name : std::to_string(id);
+    auto& series = run.class_voxels[name];
+    series.resize(run.iterations.size(), 0);
+    series[static_cast<size_t>(i)] = cl.Int64(2);
+  }
+
+  auto ob = db.Prepare(
+      "SELECT o.name, o.class_name, m.surface_voxels, m.occupied_with_class, m.detected,"
+      " m.sufficiently_labelled FROM object_metrics m JOIN objects o ON o.id = m.object_id"
+      " WHERE m.iteration = ? ORDER BY o.id");
+  ob.BindAll(static_cast<int64_t>(run.iterations.back().iteration));
+  while (ob.Step()) {
+    ObjectRow o;
+    o.name = ob.Text(0);
+    o.class_name = ob.Text(1);
+    o.surface_voxels = ob.Int64(2);
+    o.occupied_with_class = ob.Int64(3);
+    o.detected = ob.Int64(4) != 0;
+    o.sufficiently_labelled = ob.Int64(5) != 0;
+    run.objects.push_back(std::move(o));
+  }
+}
+
+void ReadFingerprints(db::Database& db, RunData& run) {
+  // The newest recorded hash of each file that identifies the run.
+  for (const char* path : {"world.json", "flight/flight.yaml", "flight/groundtruth.txt",
+                           "map/map.ot", "metrics/iterations.csv"}) {
+    auto q = db.Prepare(
+        "SELECT sha256 FROM artifacts WHERE path = ? AND role = 'out' ORDER BY id DESC LIMIT 1");
+    q.BindAll(std::string(path));
+    if (q.Step()) {
+      run.fingerprints.push_back({path, q.Text(0)});
+    } else if (fs::exists(run.dir / path)) {
+      run.fingerprints.push_back({path, Sha256File(run.dir / path)});
+    }
+  }
+  const fs::path world = run.dir / "world.json";
+  if (fs::exists(world)) {
+    run.world_sha256 = Sha256File(world);
+    const nlohmann::json w = nlohmann::json::parse(ReadFile(world), nullptr, false);
+    run.world_name = w.is_object() ? JsonString(w, "name") : "";
+    if (run.world_name.empty()) run.world_name = "world.json";
+  }
+}
+
+}  // namespace
+
+int RunData::detected() const {
+  return static_cast<int>(
+      std::count_if(objects.begin(), objects.end(), [](const ObjectRow& o) { return o.detected; }));
+}
+
+int RunData::sufficiently_labelled() const {
+  return static_cast<int>(std::count_if(
+      objects.begin(), objects.end(), [](const ObjectRow& o) { return o.sufficiently_labelled; }));
+}
+
+std::vector<Group> GroupRuns(const std::vector<RunData>& runs) {
+  std::vector<Group> groups;
+  for (const RunData& run : runs) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
+      return g.configuration == run.configuration && g.compat == run.compat;
+    });
+    if (it == groups.end()) {
+      groups.push_back({run.configuration, run.compat, {}});
+      it = std::prev(groups.end());
+    }
+    it->runs.push_back(&run);
+  }
+  for (Group& g : groups) {
+    std::stable_sort(g.runs.begin(), g.runs.end(),
+                     [](const RunData* a, const RunData* b) { return a->seed < b->seed; });
+  }
+  return groups;
+}
+
+RunData LoadRunData(const fs::path& run_dir) {
+  RunData run;
+  run.dir = run_dir;
+  const fs::path db_path = run_dir / "run.db";
+  Require(fs::is_regular_file(db_path), db_path.string(), "",
+          "not found (not a run directory: run semexp-explore, -simulate or -import first)");
+  db::Database db = db::Database::Open(db_path);
+  ReadStages(db, run);
+  try {
+    ReadConfiguration(run);
+  } catch (const std::exception& e) {
+    throw Error(db_path.string(), "stage_runs.options_json", e.what());
+  }
+  ReadMetrics(db, db_path.string(), run);
+  ReadFingerprints(db, run);
+  const fs::path figures = run_dir / "figures";
+  if (fs::is_directory(figures)) {
+    for (const auto& entry : fs::directory_iterator(figures)) {
+      if (entry.path().extension() == ".png") run.map_figures.push_back(entry.path());
+    }
+    std::sort(run.map_figures.begin(), run.map_figures.end());
+  }
+  return run;
+}
+
+}  // namespace semexp::report

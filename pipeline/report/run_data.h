@@ -1,0 +1,88 @@
+#pragma once
+
+// What a report needs from one run directory, read from RUN/run.db and RUN/figures/.
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace semexp::report {
+
+// One iteration's row of iteration_metrics.
+struct IterationRow {
+  int iteration = 0;
+  double coverage_bounds = 0;  // fraction
+  double coverage_observable = 0;
+  int64_t free = 0;
+  int64_t occupied_unlabelled = 0;
+  int64_t occupied_low_conf = 0;
+  int64_t occupied_high_conf = 0;
+  int64_t unknown = 0;
+};
+
+// A ground-truth object's final state.
+struct ObjectRow {
+  std::string name;
+  std::string class_name;
+  int64_t surface_voxels = 0;
+  int64_t occupied_with_class = 0;
+  bool detected = false;
+  bool sufficiently_labelled = false;
+};
+
+// The last successful run of one stage.
+struct StageRow {
+  std::string stage;
+  std::string version;
+  std::string command_line;
+  std::string options_json;
+  std::string started_at;
+  double wall_seconds = 0;
+  double peak_rss_mb = 0;
+};
+
+// A file that identifies the run's inputs and results.
+struct Fingerprint {
+  std::string path;    // relative to the run directory
+  std::string sha256;  // as recorded in run.db artifacts (or computed)
+};
+
+struct RunData {
+  std::filesystem::path dir;
+  std::string configuration;  // explore --name, else the utility, else the directory name
+  std::string utility;        // explore --utility ("" for simulated/imported flights)
+  std::string compat = "none";
+  std::vector<std::string> interest;  // SVOI interest classes (empty = all)
+  int64_t seed = 0;
+  std::string fusion;                    // fuse --fusion
+  std::string world_name;                // the world's name ("" without a world)
+  std::string world_sha256;              // sha256 of RUN/world.json ("" without one)
+  std::vector<IterationRow> iterations;  // ascending
+  // Class name → occupied voxels per entry of `iterations` (0 where the class has no row).
+  std::map<std::string, std::vector<int64_t>> class_voxels;
+  std::vector<ObjectRow> objects;  // at the last iteration; empty without ground truth
+  std::vector<StageRow> stages;    // last ok run of each stage, in stage order
+  std::vector<Fingerprint> fingerprints;
+  std::vector<std::filesystem::path> map_figures;  // RUN/figures/map.png, snapshot_*.png
+
+  int detected() const;
+  int sufficiently_labelled() const;
+};
+
+// The runs of one configuration (its seeds).
+struct Group {
+  std::string configuration;
+  std::string compat;                // runs of the authors' code variant are their own group
+  std::vector<const RunData*> runs;  // ascending seed
+};
+
+// Groups runs by configuration and compat, in the order configurations first appear in `runs`.
+std::vector<Group> GroupRuns(const std::vector<RunData>& runs);
+
+// Reads a run. Throws Error naming RUN/run.db and the stage to run first when the run has no
+// metrics (the report's minimum) or is not a run directory at all.
+RunData LoadRunData(const std::filesystem::path& run_dir);
+
+}  // namespace semexp::report

@@ -1,0 +1,26 @@
+// semexp-report: Table 4, comparison plots and index.html over many runs (DESIGN §3).
+#include "pipeline/app/stage.h"
+#include "pipeline/report/report.h"
+
+int main(int argc, char** argv) {
+  semexp::report::ReportOptions opts;
+  semexp::app::Stage stage(
+      "report",
+      "Compare runs: Table 4 (table4.md/.tex/.csv), coverage and per-class plots (Figs. 13-16), "
+      "each run's map (Fig. 12) and index.html with every run's options and provenance.",
+      {"--out", "Report directory, e.g. reports/NAME (created if missing; records report.db)",
+       "report.db"});
+  CLI::App& cli = stage.cli();
+  cli.add_option("runs", opts.runs, "Run directories (each after semexp-metrics; render for maps)")
+      ->required();
+  cli.add_flag("--force", opts.force, "Accept runs of different worlds");
+  cli.add_option("--classes", opts.classes, "Classes of the per-class plots (Fig. 14 panels)")
+      ->delimiter(',');
+  cli.add_option("--reference", opts.reference,
+                 "Reference values beside ours: paper (data/paper/table4.csv, paper_house runs "
+                 "only) | CSV file | none");
+  cli.add_option("--title", opts.title, "Page title (default: semexp report: NAME)");
+  return stage.Main(
+      argc, argv, [&] { opts.Check(); },
+      [&](semexp::app::StageContext& ctx) { semexp::report::Report(opts, ctx); });
+}

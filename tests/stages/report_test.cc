@@ -1,0 +1,238 @@
+// semexp-report end to end: three small explored runs (two seeds of one configuration, one of
+// another) through the chain, then Table 4, the figures and index.html, checked against run.db
+// by hand and in headless Chromium.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "pipeline/db/database.h"
+#include "tests/support/run_command.h"
+
+namespace semexp {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CommandResult;
+using testing::ReadText;
+using testing::RunStage;
+using testing::TempDir;
+
+std::string World(const std::string& name) {
+  return std::string(SEMEXP_SOURCE_DIR) + "/data/worlds/" + name + ".json";
+}
+
+double Query(const fs::path& run, const std::string& sql) {
+  db::Database database = db::Database::Open(run / "run.db");
+  auto q = database.Prepare(sql);
+  EXPECT_TRUE(q.Step()) << sql;
+  return q.Double(0);
+}
+
+// A run through explore → metrics → render (or only explore when `full` is false).
+void MakeRun(const fs::path& run, const std::string& utility, int seed, bool full = true) {
+  ASSERT_EQ(RunStage("semexp-explore", "--quiet --world " + World("simple_room") +
+                                           " --iterations 5 --width 160 --height 120 --utility " +
+                                           utility + " --seed " + std::to_string(seed) + " --run " +
+                                           run.string())
+                .exit_code,
+            0);
+  if (!full) return;
+  for (const char* stage :
+       {"semexp-segment", "semexp-annotate", "semexp-fuse", "semexp-metrics", "semexp-render"}) {
+    const CommandResult r = RunStage(stage, "--quiet --run " + run.string() + " --progress never");
+    ASSERT_EQ(r.exit_code, 0) << stage << ": " << r.err;
+  }
+}
+
+std::vector<std::vector<std::string>> Csv(const fs::path& path) {
+  std::istringstream in(ReadText(path));
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream c(line);
+    std::string cell;
+    while (std::getline(c, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// Shared by the tests below: built once (each run takes a few seconds).
+class Report : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    MakeRun(*dir_ / "svoi_1", "svoi", 1);
+    MakeRun(*dir_ / "svoi_2", "svoi", 2);
+    MakeRun(*dir_ / "vol", "volumetric", 1);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string Runs() {
+    return (*dir_ / "svoi_1").string() + " " + (*dir_ / "svoi_2").string() + " " +
+           (*dir_ / "vol").string();
+  }
+  static TempDir* dir_;
+};
+TempDir* Report::dir_ = nullptr;
+
+TEST_F(Report, Table4EqualsTheRunsMetrics) {
+  const fs::path out = *dir_ / "report";
+  const CommandResult r = RunStage("semexp-report", "--quiet --out " + out.string() + " " + Runs());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = Csv(out / "table4.csv");
+  ASSERT_EQ(rows.size(), 3u);  // header + svoi + volumetric, in first-appearance order
+  EXPECT_EQ(rows[0][0], "utility");
+  EXPECT_EQ(rows[0][1], "coverage_percent");
+  EXPECT_EQ(rows[0][2], "detected_objects");
+  EXPECT_EQ(rows[0][3], "sufficiently_labelled");
+  EXPECT_EQ(rows[1][0], "svoi");
+  EXPECT_EQ(rows[2][0], "volumetric");
+
+  const std::string last = "SELECT coverage_bounds FROM iteration_metrics ORDER BY iteration DESC";
+  const double a = 100 * Query(*dir_ / "svoi_1", last);
+  const double b = 100 * Query(*dir_ / "svoi_2", last);
+  const double v = 100 * Query(*dir_ / "vol", last);
+  // Two seeds: mean and the 95 % half-width t(1) · s / √2 with s = |a − b| / √2.
+  EXPECT_NEAR(std::stod(rows[1][1]), (a + b) / 2, 1e-4);
+  EXPECT_NEAR(std::stod(rows[1][4]), 12.7062 * std::abs(a - b) / 2, 1e-3);
+  EXPECT_EQ(rows[1][7], "2");
+  EXPECT_NEAR(std::stod(rows[2][1]), v, 1e-4);
+  EXPECT_EQ(rows[2][4], "");  // one seed: no interval
+  const std::string detected =
+      "SELECT count(*) FROM object_metrics WHERE detected = 1 AND iteration = "
+      "(SELECT max(iteration) FROM iteration_metrics)";
+  EXPECT_NEAR(std::stod(rows[2][2]), Query(*dir_ / "vol", detected), 1e-9);
+  EXPECT_NEAR(std::stod(rows[1][2]),
+              (Query(*dir_ / "svoi_1", detected) + Query(*dir_ / "svoi_2", detected)) / 2, 1e-9);
+  EXPECT_EQ(rows[1][8], "4");  // simple_room's objects
+
+  const std::string md = ReadText(out / "table4.md");
+  EXPECT_NE(md.find("| svoi | 2 | "), std::string::npos) << md;
+  EXPECT_NE(md.find(" ± "), std::string::npos) << md;
+  EXPECT_EQ(md.find("paper:"), std::string::npos) << "paper columns only for paper_house";
+  const std::string tex = ReadText(out / "table4.tex");
+  for (const char* s : {"\\toprule", "\\midrule", "\\bottomrule", "\\pm", "volumetric & 1 & "}) {
+    EXPECT_NE(tex.find(s), std::string::npos) << s << "\n" << tex;
+  }
+
+  // Fig. 13's data: the mean coverage over the two seeds at each iteration.
+  const std::string dat = ReadText(out / "figures" / "fig13_coverage.dat");
+  std::istringstream in(dat);
+  std::string line;
+  int rows_seen = 0;
+  while (std::getline(in, line) && !line.empty()) {
+    if (line[0] == '#') continue;
+    double x = 0, y = 0;
+    std::istringstream(line) >> x >> y;
+    const std::string at = "SELECT coverage_bounds FROM iteration_metrics WHERE iteration = " +
+                           std::to_string(static_cast<int>(x));
+    EXPECT_NEAR(y, 50 * (Query(*dir_ / "svoi_1", at) + Query(*dir_ / "svoi_2", at)), 1e-6) << line;
+    ++rows_seen;
+  }
+  EXPECT_EQ(rows_seen, 6);  // iterations 0..5
+  for (const char* f :
+       {"fig13_coverage.png", "fig13_coverage.svg", "fig13_coverage.pdf", "fig13_coverage.gp",
+        "fig14a_person.png", "fig14d_table.png", "maps/svoi_seed1.png", "maps/svoi_seed2.png",
+        "maps/volumetric_seed1.png"}) {
+    EXPECT_TRUE(fs::exists(out / "figures" / f)) << f;
+  }
+  EXPECT_FALSE(fs::exists(out / "figures" / "fig15_coverage_interest.png"))
+      << "no configuration with an object of interest";
+
+  // Same inputs, same bytes.
+  const fs::path again = *dir_ / "report2";
+  ASSERT_EQ(RunStage("semexp-report", "--quiet --out " + again.string() + " " + Runs()).exit_code,
+            0);
+  for (const char* f : {"table4.md", "table4.tex", "table4.csv", "figures/fig13_coverage.png",
+                        "figures/fig13_coverage.pdf", "figures/fig13_coverage.svg"}) {
+    EXPECT_EQ(ReadText(out / f), ReadText(again / f)) << f;
+  }
+  // The page differs only where it names its own directory.
+  EXPECT_NE(ReadText(out / "index.html").find("semexp report: report"), std::string::npos);
+}
+
+TEST_F(Report, IndexLoadsInHeadlessChromium) {
+  const fs::path out = *dir_ / "report_html";
+  ASSERT_EQ(RunStage("semexp-report", "--quiet --out " + out.string() + " " + Runs()).exit_code, 0);
+  const std::string html = ReadText(out / "index.html");
+  int images = 0;
+  for (size_t p = html.find("<img "); p != std::string::npos; p = html.find("<img ", p + 1)) {
+    ++images;
+  }
+  EXPECT_EQ(images, 3 + 5);  // three maps; coverage and four class plots
+
+  // The page's script counts images that decoded; Chromium runs it and dumps the DOM.
+  TempDir profile;
+  const std::string chromium =
+      "chromium --headless --no-sandbox --disable-gpu --user-data-dir=" + profile.path().string() +
+      " --virtual-time-budget=10000 ";
+  const fs::path dom = profile / "dom.html";
+  const fs::path shot = profile / "shot.png";
+  const std::string url = "file://" + fs::absolute(out / "index.html").string();
+  ASSERT_EQ(
+      std::system((chromium + "--dump-dom " + url + " >" + dom.string() + " 2>/dev/null").c_str()),
+      0);
+  const std::string loaded =
+      "figures loaded: " + std::to_string(images) + " of " + std::to_string(images) + "<";
+  EXPECT_NE(ReadText(dom).find(loaded), std::string::npos) << "Chromium did not load every figure";
+  ASSERT_EQ(std::system((chromium + "--hide-scrollbars --window-size=1280,2400 --screenshot=" +
+                         shot.string() + " " + url + " >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  // A real page, not a blank one: the screenshot PNG is large.
+  EXPECT_GT(fs::file_size(shot), 50000u);
+}
+
+TEST_F(Report, RefusesRunsOfDifferentWorldsUnlessForced) {
+  TempDir dir;
+  const fs::path other = dir / "other";
+  fs::copy(*dir_ / "vol", other, fs::copy_options::recursive);
+  testing::WriteText(other / "world.json", ReadText(other / "world.json") + "\n");
+  const fs::path out = dir / "report";
+  CommandResult r =
+      RunStage("semexp-report", "--quiet --out " + out.string() + " " +
+                                    (*dir_ / "svoi_1").string() + " " + other.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("world.json: sha256: run is of a different world"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out / "index.html"));
+  EXPECT_FALSE(fs::exists(out / "table4.csv"));
+  r = RunStage("semexp-report", "--quiet --force --out " + out.string() + " " +
+                                    (*dir_ / "svoi_1").string() + " " + other.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(Report, RunWithoutMetricsNamesTheStageToRunFirst) {
+  TempDir dir;
+  MakeRun(dir / "bare", "volumetric", 1, false);
+  const fs::path out = dir / "report";
+  CommandResult r =
+      RunStage("semexp-report", "--quiet --out " + out.string() + " " + (*dir_ / "vol").string() +
+                                    " " + (dir / "bare").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("bare/run.db: iteration_metrics: empty (run semexp-metrics first)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "index.html"));
+  r = RunStage("semexp-report", "--quiet --out " + out.string() + " " + (dir / "nothing").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("nothing/run.db: not found"), std::string::npos) << r.err;
+  // The same run twice, or no run at all, is a usage error.
+  r = RunStage("semexp-report", "--quiet --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = RunStage("semexp-report", "--quiet --out " + out.string() + " " + (*dir_ / "vol").string() +
+                                    " " + (*dir_ / "vol").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("run given twice"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace semexp
