@@ -9,6 +9,8 @@ find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# LZF for PCD `DATA binary_compressed` (PCL's format); liblzf-dev ships target liblzf::liblzf.
+find_package(liblzf 3.6 REQUIRED CONFIG)
 
 # Mark imported include directories SYSTEM so their warnings never reach our -Werror build.
 foreach(tgt Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::OSMESA)

@@ -52,6 +52,7 @@ void Annotate(const AnnotateOptions& options, app::StageContext& ctx) {
   const PinholeCamera& camera = flight.camera;
   StagingDir staging(ctx.run_dir / "clouds");
   Progress progress("annotate", flight.frames.size(), ctx.progress);
+  CloudWriter writer(labels, options.Data());
   size_t points = 0;
   for (size_t i = 0; i < flight.frames.size(); ++i) {
     const std::string& ts = flight.frames[i].timestamp;
@@ -68,7 +69,7 @@ void Annotate(const AnnotateOptions& options, app::StageContext& ctx) {
         Backproject(camera, flight.frames[i].T_W_C, depth, seg ? &*seg : nullptr, options);
     if (options.downsample > 0) cloud = VoxelDownsample(cloud, options.downsample);
     points += cloud.points.size();
-    WriteCloud(staging.path() / (ts + ".pcd"), cloud, labels);
+    writer.Write(staging.path() / (ts + ".pcd"), cloud);
     progress.Tick();
   }
   progress.Done();

@@ -42,6 +42,20 @@ bool BlockReader::Fill() {
   return end_ > before;
 }
 
+bool BlockReader::Read(char* out, size_t n) {
+  const size_t from_buffer = std::min(n, end_ - pos_);
+  std::memcpy(out, buffer_.get() + pos_, from_buffer);
+  pos_ += from_buffer;
+  for (size_t done = from_buffer; done < n;) {
+    const ssize_t got = ::read(fd_, out + done, n - done);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) Fail("read failed");
+    if (got == 0) return false;
+    done += static_cast<size_t>(got);
+  }
+  return true;
+}
+
 void BlockReader::Fail(const std::string& what) const {
   throw Error(file_, "", what + ": " + std::strerror(errno));
 }

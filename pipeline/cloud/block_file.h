@@ -30,6 +30,9 @@ class BlockReader {
   void Consume(size_t n) { pos_ += n; }
   // Keeps the pending bytes and reads more after them; false at the end of the file.
   bool Fill();
+  // Moves the next `n` bytes (pending ones first) into `out`, reading the rest straight from the
+  // file; false when the file ends first.
+  bool Read(char* out, size_t n);
 
  private:
   [[noreturn]] void Fail(const std::string& what) const;

@@ -1,12 +1,17 @@
-// Binary PCD reading for annotated clouds (schemas/cloud.md): the file read in blocks, a strict
-// header check, then fixed-offset copies per point (fuse reads ~300k points per frame). By hand
-// rather than through pcl::PCDReader, which cannot tell a missing VIEWPOINT from the origin,
-// reads it as float and reports problems on the console instead of naming the field.
+// PCD reading for annotated clouds (schemas/cloud.md): the file read in blocks, a strict header
+// check, then fixed-offset copies per point (fuse reads ~300k points per frame) from the records
+// of DATA binary or the decompressed columns of DATA binary_compressed. By hand rather than
+// through pcl::PCDReader, which cannot tell a missing VIEWPOINT from the origin, reads it as float
+// and reports problems on the console instead of naming the field.
+#include <liblzf/lzf.h>
+
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -209,10 +214,133 @@ class FieldTable {
 };
 
 template <typename T>
-T Get(const char* record, size_t offset) {
+T Get(const char* at) {
   T value;
-  std::memcpy(&value, record + offset, sizeof(T));
+  std::memcpy(&value, at, sizeof(T));
   return value;
+}
+
+// Our fields in the point record.
+struct Layout {
+  std::array<Located, pcd::kBaseFields.size()> base{};
+  std::array<Located, pcd::kTopkFields.size()> topk{};
+  bool has_topk = false;
+  size_t stride = 0;  // bytes of one point, all fields
+};
+
+Layout Locate(const FieldTable& table) {
+  Layout l;
+  for (size_t i = 0; i < l.base.size(); ++i) {
+    const pcd::FieldSpec& f = pcd::kBaseFields[i];
+    // rgb may be written as U (0xAARRGGBB) by some tools; its bytes are the same.
+    l.base[i] =
+        table.Find(f.name, std::string_view(f.name) == "rgb" ? "FU" : std::string(1, f.type));
+  }
+  for (size_t i = 0; i < l.topk.size(); ++i) {
+    l.topk[i] = table.Lookup(pcd::kTopkFields[i].name, std::string(1, pcd::kTopkFields[i].type));
+    l.has_topk = l.has_topk || l.topk[i].present;
+  }
+  if (l.has_topk) {
+    for (const pcd::FieldSpec& f : pcd::kTopkFields) table.Find(f.name, std::string(1, f.type));
+  }
+  l.stride = table.stride();
+  return l;
+}
+
+// Fills `p` from one point, `at(offset)` pointing at its value of the field at record offset
+// `offset`. False when a value is out of range: checked per point but reported (BadPoint) only on
+// failure, so the loops stay branch-light.
+template <typename At>
+bool Decode(const Layout& l, At at, AnnotatedPoint& p) {
+  p.p_W = {Get<float>(at(l.base[0].offset)), Get<float>(at(l.base[1].offset)),
+           Get<float>(at(l.base[2].offset))};
+  p.label = Get<uint32_t>(at(l.base[4].offset));
+  p.confidence = Get<float>(at(l.base[5].offset));
+  for (size_t k = 0; k < p.label_alt.size(); ++k) {  // zero without top-k (reused points)
+    p.label_alt[k] = l.has_topk ? Get<uint32_t>(at(l.topk[2 * k].offset)) : 0;
+    p.confidence_alt[k] = l.has_topk ? Get<float>(at(l.topk[2 * k + 1].offset)) : 0;
+  }
+  bool ok = p.p_W.allFinite() && p.confidence >= 0 && p.confidence <= 1;
+  for (float c : p.confidence_alt) ok = ok && c >= 0 && c <= 1;
+  return ok;
+}
+
+[[noreturn]] void BadPoint(const AnnotatedPoint& p, size_t i, const std::string& file) {
+  const std::string where = "point " + std::to_string(i) + " ";
+  Require(p.p_W.allFinite(), file, where + "x y z", "not finite");
+  Require(p.confidence >= 0 && p.confidence <= 1, file, where + "confidence", "expected 0..1");
+  throw Error(file, where + "confidence_2 confidence_3", "expected 0..1");
+}
+
+// DATA binary: one record per point, streamed through the reader's block.
+void ReadRecords(pcd::BlockReader& reader, const Layout& l, uint64_t n, size_t available,
+                 const std::string& file, AnnotatedCloud& cloud) {
+  const size_t stride = l.stride;
+  Require(n <= available / stride, file, "DATA",
+          "truncated: " + std::to_string(n) + " points of " + std::to_string(stride) +
+              " bytes need more than the " + std::to_string(available) + " after the header");
+  // Bytes after the last point are ignored: PCL's binary writer pads files to whole pages.
+  cloud.points.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (reader.pending().size() < stride) {
+      // Only a file changed while being read gets here: the size was checked above.
+      Require(reader.Fill() && reader.pending().size() >= stride, file, "DATA",
+              "truncated while reading");
+    }
+    const char* record = reader.pending().data();
+    reader.Consume(stride);
+    auto at = [record](size_t offset) { return record + offset; };
+    if (!Decode(l, at, cloud.points[i])) BadPoint(cloud.points[i], i, file);
+  }
+}
+
+std::string LzfFailure(unsigned decompressed, uint32_t expected, int error) {
+  const std::string bytes = std::to_string(expected);
+  if (decompressed != 0) {
+    return "LZF data decompresses to " + std::to_string(decompressed) + " bytes, expected " + bytes;
+  }
+  if (error == E2BIG) return "LZF data decompresses to more than the " + bytes + " bytes expected";
+  return "LZF data is corrupt (lzf_decompress failed)";
+}
+
+// DATA binary_compressed (PCL's): uint32 compressed size, uint32 uncompressed size, then the LZF
+// bytes of all points field by field (all values of field 1, then of field 2, ...).
+void ReadColumns(pcd::BlockReader& reader, const Layout& l, uint64_t n, size_t available,
+                 const std::string& file, AnnotatedCloud& cloud) {
+  std::array<char, 8> sizes{};
+  Require(available >= sizes.size() && reader.Read(sizes.data(), sizes.size()), file, "DATA",
+          "truncated: binary_compressed needs 8 bytes of sizes, the file has " +
+              std::to_string(available) + " after the header");
+  const auto compressed = Get<uint32_t>(sizes.data());
+  const auto uncompressed = Get<uint32_t>(sizes.data() + 4);
+  Require(compressed <= available - sizes.size(), file, "DATA",
+          "compressed size " + std::to_string(compressed) + " is larger than the " +
+              std::to_string(available - sizes.size()) + " bytes after it");
+  Require(uncompressed % l.stride == 0 && uncompressed / l.stride == n, file, "DATA",
+          "uncompressed size is " + std::to_string(uncompressed) + " bytes, expected " +
+              std::to_string(n) + " points of " + std::to_string(l.stride) + " bytes");
+  if (n == 0) {  // lzf_decompress would read a byte even of empty input
+    cloud.points.clear();
+    return;
+  }
+  // Fresh buffers per call are as fast as kept ones once glibc has raised its mmap threshold
+  // (after the first frame): later frames get the same mapped memory back, and
+  // make_unique_for_overwrite does not clear it.
+  const auto packed = std::make_unique_for_overwrite<char[]>(compressed);
+  Require(reader.Read(packed.get(), compressed), file, "DATA", "truncated while reading");
+  const auto raw = std::make_unique_for_overwrite<char[]>(uncompressed);
+  errno = 0;
+  const unsigned decompressed =
+      compressed == 0 ? 0 : lzf_decompress(packed.get(), compressed, raw.get(), uncompressed);
+  Require(decompressed == uncompressed, file, "DATA",
+          LzfFailure(decompressed, uncompressed, errno));
+  // A field at record offset o starts at o × n in the columns (every earlier field has n values).
+  const char* columns = raw.get();
+  cloud.points.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    auto at = [columns, n, i](size_t offset) { return columns + offset * n + 4 * i; };
+    if (!Decode(l, at, cloud.points[i])) BadPoint(cloud.points[i], i, file);
+  }
 }
 
 }  // namespace
@@ -236,62 +364,19 @@ void ReadCloud(const fs::path& path, AnnotatedCloud& cloud) {
               std::to_string(*h.points));
   // Ray casting starts at the viewpoint: a cloud without one cannot be fused.
   Require(h.viewpoint.has_value(), file, "VIEWPOINT", "missing (the sensor origin is required)");
-  Require(h.data == "binary", file, "DATA",
-          "expected binary, got '" + h.data + "' (convert with pcl_convert_pcd_ascii_binary)");
-
-  std::array<Located, pcd::kBaseFields.size()> base{};
-  for (size_t i = 0; i < base.size(); ++i) {
-    const pcd::FieldSpec& f = pcd::kBaseFields[i];
-    // rgb may be written as U (0xAARRGGBB) by some tools; its bytes are the same.
-    base[i] = table.Find(f.name, std::string_view(f.name) == "rgb" ? "FU" : std::string(1, f.type));
-  }
-  std::array<Located, pcd::kTopkFields.size()> topk{};
-  bool any_topk = false;
-  for (size_t i = 0; i < topk.size(); ++i) {
-    topk[i] = table.Lookup(pcd::kTopkFields[i].name, std::string(1, pcd::kTopkFields[i].type));
-    any_topk = any_topk || topk[i].present;
-  }
-  if (any_topk) {
-    for (const pcd::FieldSpec& f : pcd::kTopkFields) table.Find(f.name, std::string(1, f.type));
-  }
-
-  const uint64_t n = *h.points;
-  const size_t stride = table.stride();
-  const size_t available = reader.file_size() - h.data_begin;
-  Require(n <= available / stride, file, "DATA",
-          "truncated: " + std::to_string(n) + " points of " + std::to_string(stride) +
-              " bytes need more than the " + std::to_string(available) + " after the header");
-  // Bytes after the last point are ignored: PCL's binary writer pads files to whole pages.
+  const bool compressed = h.data == "binary_compressed";
+  Require(compressed || h.data == "binary", file, "DATA",
+          "expected binary or binary_compressed, got '" + h.data +
+              "' (convert with pcl_convert_pcd_ascii_binary)");
+  const Layout layout = Locate(table);
 
   cloud.T_W_C = ViewpointTransform(*h.viewpoint, file);
-  cloud.has_topk = any_topk;
-  cloud.points.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    if (reader.pending().size() < stride) {
-      // Only a file changed while being read gets here: the size was checked above.
-      Require(reader.Fill() && reader.pending().size() >= stride, file, "DATA",
-              "truncated while reading");
-    }
-    const char* record = reader.pending().data();
-    reader.Consume(stride);
-    AnnotatedPoint& p = cloud.points[i];
-    p.p_W = {Get<float>(record, base[0].offset), Get<float>(record, base[1].offset),
-             Get<float>(record, base[2].offset)};
-    p.label = Get<uint32_t>(record, base[4].offset);
-    p.confidence = Get<float>(record, base[5].offset);
-    for (size_t k = 0; k < p.label_alt.size(); ++k) {  // zero without top-k (reused points)
-      p.label_alt[k] = any_topk ? Get<uint32_t>(record, topk[2 * k].offset) : 0;
-      p.confidence_alt[k] = any_topk ? Get<float>(record, topk[2 * k + 1].offset) : 0;
-    }
-    // Checked per point but reported only on failure: the loop stays branch-light.
-    bool ok = p.p_W.allFinite() && p.confidence >= 0 && p.confidence <= 1;
-    for (float c : p.confidence_alt) ok = ok && c >= 0 && c <= 1;
-    if (!ok) {
-      const std::string where = "point " + std::to_string(i) + " ";
-      Require(p.p_W.allFinite(), file, where + "x y z", "not finite");
-      Require(p.confidence >= 0 && p.confidence <= 1, file, where + "confidence", "expected 0..1");
-      throw Error(file, where + "confidence_2 confidence_3", "expected 0..1");
-    }
+  cloud.has_topk = layout.has_topk;
+  const size_t available = reader.file_size() - h.data_begin;
+  if (compressed) {
+    ReadColumns(reader, layout, *h.points, available, file, cloud);
+  } else {
+    ReadRecords(reader, layout, *h.points, available, file, cloud);
   }
 }
 

@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"carve", "drop"}));
   cli.add_option("--downsample", opts.downsample,
                  "Label-safe voxel downsampling: voxel size in metres, 0 = off");
+  cli.add_option("--pcd-data", opts.pcd_data,
+                 "PCD DATA of the clouds: binary_compressed = PCL's LZF format (about a third "
+                 "of the size), binary = uncompressed")
+      ->check(CLI::IsMember({"binary_compressed", "binary"}));
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
       [&](semexp::app::StageContext& ctx) { semexp::cloud::Annotate(opts, ctx); });

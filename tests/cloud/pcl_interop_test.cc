@@ -1,17 +1,50 @@
-// Our PCDs are PCL's PCDs: PCL reads them field for field, our reader reads what PCL writes, and
-// pcl-tools (pcl_pcd2ply) opens them. The only PCL code of the project lives here.
+// Our PCDs are PCL's PCDs, binary and binary_compressed: PCL reads them field for field, our
+// reader reads what PCL writes, and pcl-tools (pcl_pcd2ply) opens them. The only PCL code of the
+// project lives here.
 #include <gtest/gtest.h>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
+#include <pcl/register_point_struct.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
 #include "pipeline/cloud/cloud.h"
 #include "tests/cloud/cloud_fixtures.h"
 #include "tests/support/temp_dir.h"
+
+// The annotated point as a PCL point type (registered at global scope, as PCL's macro needs).
+struct SemanticPointTopk {
+  float x, y, z;
+  float rgb;
+  std::uint32_t label;
+  float confidence;
+  std::uint32_t label_2;
+  float confidence_2;
+  std::uint32_t label_3;
+  float confidence_3;
+};
+POINT_CLOUD_REGISTER_POINT_STRUCT(
+    SemanticPointTopk,
+    (float, x, x)(float, y, y)(float, z, z)(float, rgb, rgb)(std::uint32_t, label,
+                                                             label)(float, confidence, confidence)(
+        std::uint32_t, label_2, label_2)(float, confidence_2,
+                                         confidence_2)(std::uint32_t, label_3,
+                                                       label_3)(float, confidence_3, confidence_3))
+
+// Without top-k: the fields every cloud has.
+struct SemanticPoint {
+  float x, y, z;
+  float rgb;
+  std::uint32_t label;
+  float confidence;
+};
+POINT_CLOUD_REGISTER_POINT_STRUCT(SemanticPoint,
+                                  (float, x, x)(float, y, y)(float, z, z)(float, rgb, rgb)(
+                                      std::uint32_t, label, label)(float, confidence, confidence))
 
 namespace semexp::cloud {
 namespace {
@@ -20,6 +53,13 @@ using testing::ReadText;
 using testing::TempDir;
 
 constexpr const char* kPcd2Ply = "/usr/bin/pcl_pcd2ply";
+constexpr PcdData kBothData[] = {PcdData::kBinary, PcdData::kBinaryCompressed};
+
+// The payload of our binary file: the records PCL must hold in PCLPointCloud2::data.
+std::string BinaryRecords(const fs::path& path) {
+  const std::string bytes = ReadText(path);
+  return bytes.substr(bytes.find("DATA binary\n") + 12);
+}
 
 pcl::PCLPointCloud2 PclRead(const fs::path& path, Eigen::Vector4f& origin,
                             Eigen::Quaternionf& orientation) {
@@ -29,10 +69,13 @@ pcl::PCLPointCloud2 PclRead(const fs::path& path, Eigen::Vector4f& origin,
   return cloud;
 }
 
-TEST(PclInterop, PclReadsOurFieldsValuesAndViewpoint) {
+class PclInteropData : public ::testing::TestWithParam<PcdData> {};
+
+TEST_P(PclInteropData, PclReadsOurFieldsValuesAndViewpoint) {
   TempDir dir;
   const AnnotatedCloud ours = fixtures::SampleCloud(true);
-  WriteCloud(dir / "a.pcd", ours, fixtures::Labels());
+  WriteCloud(dir / "a.pcd", ours, fixtures::Labels(), GetParam());
+  WriteCloud(dir / "binary.pcd", ours, fixtures::Labels(), PcdData::kBinary);
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   const pcl::PCLPointCloud2 cloud = PclRead(dir / "a.pcd", origin, orientation);
@@ -55,12 +98,11 @@ TEST(PclInterop, PclReadsOurFieldsValuesAndViewpoint) {
   const Eigen::Vector3d t = ours.T_W_C.translation();
   EXPECT_EQ(origin.head<3>(), t.cast<float>());
   EXPECT_TRUE(orientation.toRotationMatrix().isApprox(ours.T_W_C.rotation().cast<float>(), 1e-6F));
-  // The point data is ours byte for byte.
-  const std::string bytes = ReadText(dir / "a.pcd");
+  // The point data is ours byte for byte (PCL holds records, whatever the file's DATA).
+  const std::string records = BinaryRecords(dir / "binary.pcd");
   ASSERT_EQ(cloud.data.size(), 4U * 40);
-  EXPECT_EQ(std::memcmp(cloud.data.data(), bytes.data() + bytes.size() - cloud.data.size(),
-                        cloud.data.size()),
-            0);
+  ASSERT_EQ(records.size(), cloud.data.size());
+  EXPECT_EQ(std::memcmp(cloud.data.data(), records.data(), records.size()), 0);
 
   // PCL's own XYZRGB view shows the class colours (ADE20K "sky" for label 3, white for none).
   pcl::PointCloud<pcl::PointXYZRGB> xyzrgb;
@@ -75,14 +117,40 @@ TEST(PclInterop, PclReadsOurFieldsValuesAndViewpoint) {
   EXPECT_EQ(xyzrgb[3].b, 255);
 }
 
-TEST(PclInterop, PclReadsAnEmptyCloud) {
+TEST_P(PclInteropData, LoadPcdFileGivesOurValuesAsAPointType) {
   TempDir dir;
-  WriteCloud(dir / "empty.pcd", AnnotatedCloud{}, fixtures::Labels());
+  const AnnotatedCloud ours = fixtures::FullFrameCloud(64, 48, true);
+  WriteCloud(dir / "a.pcd", ours, fixtures::Labels(), GetParam());
+  pcl::PointCloud<SemanticPointTopk> cloud;
+  ASSERT_EQ(pcl::io::loadPCDFile((dir / "a.pcd").string(), cloud), 0);
+  ASSERT_EQ(cloud.size(), ours.points.size());
+  EXPECT_EQ(cloud.sensor_origin_.head<3>(), ours.T_W_C.translation().cast<float>());
+  for (size_t i = 0; i < ours.points.size(); ++i) {
+    const AnnotatedPoint& p = ours.points[i];
+    const SemanticPointTopk& q = cloud[i];
+    ASSERT_EQ(Eigen::Vector3f(q.x, q.y, q.z), p.p_W) << i;
+    ASSERT_EQ(q.label, p.label) << i;
+    ASSERT_EQ(q.confidence, p.confidence) << i;
+    ASSERT_EQ(q.label_2, p.label_alt[0]) << i;
+    ASSERT_EQ(q.confidence_2, p.confidence_alt[0]) << i;
+    ASSERT_EQ(q.label_3, p.label_alt[1]) << i;
+    ASSERT_EQ(q.confidence_3, p.confidence_alt[1]) << i;
+  }
+}
+
+TEST_P(PclInteropData, PclReadsAnEmptyCloud) {
+  TempDir dir;
+  WriteCloud(dir / "empty.pcd", AnnotatedCloud{}, fixtures::Labels(), GetParam());
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   const pcl::PCLPointCloud2 cloud = PclRead(dir / "empty.pcd", origin, orientation);
   EXPECT_EQ(cloud.width * cloud.height, 0U);
 }
+
+INSTANTIATE_TEST_SUITE_P(Data, PclInteropData, ::testing::ValuesIn(kBothData),
+                         [](const ::testing::TestParamInfo<PcdData>& p) {
+                           return p.param == PcdData::kBinary ? "binary" : "binary_compressed";
+                         });
 
 TEST(PclInterop, OurReaderReadsWhatPclWrites) {
   TempDir dir;
@@ -108,11 +176,41 @@ TEST(PclInterop, OurReaderReadsWhatPclWrites) {
   EXPECT_NE(back.T_W_C.translation().x(), ours.T_W_C.translation().x());
 }
 
+TEST(PclInterop, OurReaderReadsWhatPclCompresses) {
+  TempDir dir;
+  const AnnotatedCloud ours = fixtures::FullFrameCloud(64, 48, false);
+  pcl::PointCloud<SemanticPoint> cloud;
+  for (const AnnotatedPoint& p : ours.points) {
+    const uint32_t rgb = 0xFF102030U;
+    float rgb_float = 0;
+    std::memcpy(&rgb_float, &rgb, 4);
+    cloud.push_back({p.p_W.x(), p.p_W.y(), p.p_W.z(), rgb_float, p.label, p.confidence});
+  }
+  cloud.sensor_origin_ = Eigen::Vector4f(0.5F, 1.5F, 1.25F, 0);
+  cloud.sensor_orientation_ = Eigen::Quaternionf(ours.T_W_C.rotation().cast<float>());
+  const fs::path path = dir / "pcl.pcd";
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(path.string(), cloud), 0);
+  ASSERT_NE(ReadText(path).find("\nDATA binary_compressed\n"), std::string::npos);
+  const AnnotatedCloud back = ReadCloud(path);
+  ASSERT_EQ(back.points.size(), ours.points.size());
+  EXPECT_FALSE(back.has_topk);
+  for (size_t i = 0; i < ours.points.size(); ++i) {
+    ASSERT_EQ(back.points[i].p_W, ours.points[i].p_W) << i;
+    ASSERT_EQ(back.points[i].label, ours.points[i].label) << i;
+    ASSERT_EQ(back.points[i].confidence, ours.points[i].confidence) << i;
+  }
+  EXPECT_EQ(back.T_W_C.translation(), Eigen::Vector3d(0.5, 1.5, 1.25));
+  EXPECT_TRUE(back.T_W_C.linear().isApprox(ours.T_W_C.linear(), 1e-5));
+}
+
 TEST(PclInterop, Pcd2PlyOpensOurClouds) {
   if (!fs::exists(kPcd2Ply)) GTEST_SKIP() << kPcd2Ply << " not installed (pcl-tools)";
   TempDir dir;
-  for (bool topk : {false, true}) {
-    WriteCloud(dir / "a.pcd", fixtures::SampleCloud(topk), fixtures::Labels());
+  for (const auto& [data, topk] : {std::pair{PcdData::kBinary, false},
+                                   {PcdData::kBinary, true},
+                                   {PcdData::kBinaryCompressed, false},
+                                   {PcdData::kBinaryCompressed, true}}) {
+    WriteCloud(dir / "a.pcd", fixtures::SampleCloud(topk), fixtures::Labels(), data);
     const std::string cmd = std::string(kPcd2Ply) + " " + (dir / "a.pcd").string() + " " +
                             (dir / "a.ply").string() + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;

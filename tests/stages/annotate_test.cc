@@ -149,6 +149,7 @@ TEST_F(Annotate, HelpListsEveryOptionWithItsDefault) {
   const CommandResult r = RunStage("semexp-annotate", "--help");
   ASSERT_EQ(r.exit_code, 0);
   for (const char* expected : {"--far TEXT:{carve,drop}=carve", "--downsample FLOAT=0",
+                               "--pcd-data TEXT:{binary_compressed,binary}=binary_compressed",
                                "--run TEXT REQUIRED", "--config", "--quiet", "--progress"}) {
     EXPECT_NE(r.out.find(expected), std::string::npos) << expected << "\n" << r.out;
   }
@@ -166,7 +167,9 @@ TEST_F(Annotate, EachCloudHoldsEveryValidPixelAtItsWorldPoint) {
   std::set<uint32_t> labels_seen;
   for (size_t i = 0; i < flight_.frames.size(); ++i) {
     SCOPED_TRACE(flight_.frames[i].timestamp);
-    const AnnotatedCloud cloud = ReadCloud(CloudPath(run(), flight_.frames[i].timestamp));
+    const fs::path pcd = CloudPath(run(), flight_.frames[i].timestamp);
+    const AnnotatedCloud cloud = ReadCloud(pcd);
+    EXPECT_NE(ReadText(pcd).find("\nDATA binary_compressed\n"), std::string::npos);  // default
     const Transform& T_W_C = flight_.frames[i].T_W_C;
     EXPECT_EQ(cloud.T_W_C.translation(), T_W_C.translation());  // the viewpoint, exactly
     EXPECT_TRUE(cloud.T_W_C.linear().isApprox(T_W_C.linear(), 1e-12));
