@@ -18,6 +18,7 @@ semexp_stage(metrics semexp_metrics_stage)
 semexp_stage(render semexp_render_stage)
 semexp_stage(report semexp_report)
 semexp_stage(experiment semexp_experiment)
+semexp_stage(import semexp_import)
 
 # `semexp <stage> ...` dispatches to semexp-<stage>.
 add_executable(semexp semexp/main.cc)
