@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
@@ -62,10 +63,24 @@ std::vector<Finding> CheckClaims(const std::vector<Group>& groups) {
       const double d = MeanFinal(*g, Detected);
       const size_t n = g->runs.front()->objects.size();
       if (n == 0) continue;
-      out.push_back({std::string(name) + " detects all objects",
-                     std::string(name) + ": " + FormatSummary(Summary{d, 0, 1}, 1) + " of " +
-                         std::to_string(n),
-                     d >= static_cast<double>(n)});
+      // Name what was missed: usually a small object seen only from afar (few voxels).
+      std::set<std::string> missed;
+      for (const RunData* r : g->runs) {
+        for (const ObjectRow& o : r->objects) {
+          if (!o.detected) {
+            missed.insert(o.name + " (" + std::to_string(o.occupied_with_class) + " of " +
+                          std::to_string(o.surface_voxels) + " surface voxels with its class)");
+          }
+        }
+      }
+      std::string ours = std::string(name) + ": " + FormatSummary(Summary{d, 0, 1}, 1) + " of " +
+                         std::to_string(n);
+      if (!missed.empty()) {
+        ours += "; not detected:";
+        for (const std::string& m : missed) ours += " " + m;
+      }
+      out.push_back(
+          {std::string(name) + " detects all objects", ours, d >= static_cast<double>(n)});
     }
   }
   if (const Group* vol = Find(groups, "volumetric")) {
