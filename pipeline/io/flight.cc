@@ -120,7 +120,9 @@ Flight ReadFlight(const fs::path& dir) {
   flight.dir = dir;
   const fs::path yaml_path = dir / "flight.yaml";
   const std::string yaml_file = yaml_path.string();
-  Require(fs::is_directory(dir), dir.string(), "", "flight directory not found");
+  Require(
+      fs::is_directory(dir), dir.string(), "",
+      "flight directory not found (run semexp-simulate, semexp-explore or semexp-import first)");
   Require(fs::exists(yaml_path), yaml_file, "", "file not found");
   YAML::Node root;
   try {

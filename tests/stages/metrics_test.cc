@@ -198,5 +198,38 @@ TEST(Metrics, EmptyRunNamesTheStageToRunFirst) {
       << r.err;
 }
 
+// Every offline stage on a run that lacks its input says, in one line, which stage makes it.
+TEST(Stages, MissingInputNamesTheStageToRunFirst) {
+  TempDir dir;
+  const std::string empty = "--quiet --run " + (dir / "empty").string();
+  const std::vector<std::pair<std::string, std::string>> empty_run = {
+      {"semexp-segment", "(run semexp-simulate, semexp-explore or semexp-import first)"},
+      {"semexp-annotate", "(run semexp-simulate, semexp-explore or semexp-import first)"},
+      {"semexp-fuse", "(run semexp-simulate, semexp-explore or semexp-import first)"},
+      {"semexp-replay", "no successful semexp-explore run recorded"},
+      {"semexp-render", "map.ot: cannot open map (run semexp-fuse first)"}};
+  for (const auto& [stage, message] : empty_run) {
+    const CommandResult r = RunStage(stage, empty);
+    EXPECT_EQ(r.exit_code, 1) << stage;
+    EXPECT_NE(r.err.find(message), std::string::npos) << stage << ": " << r.err;
+    EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
+  }
+  const fs::path run = dir / "explored";
+  ASSERT_EQ(RunStage("semexp-explore", "--quiet --world " + World("simple_room") +
+                                           " --iterations 1 --width 160 --height 120 --run " +
+                                           run.string())
+                .exit_code,
+            0);
+  const std::string explored = "--quiet --run " + run.string();
+  for (const auto& [stage, message] : std::vector<std::pair<std::string, std::string>>{
+           {"semexp-annotate", "segmentation: not found (run semexp-segment first)"},
+           {"semexp-fuse", "clouds: not found (run semexp-annotate first)"},
+           {"semexp-render", "map.ot: cannot open map (run semexp-fuse first)"}}) {
+    const CommandResult r = RunStage(stage, explored);
+    EXPECT_EQ(r.exit_code, 1) << stage;
+    EXPECT_NE(r.err.find(message), std::string::npos) << stage << ": " << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace semexp
