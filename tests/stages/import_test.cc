@@ -187,16 +187,21 @@ TEST(ImportThreeDMatch, SequencesThenFramesWithSyntheticStamps) {
 
 void ExpectChainRuns(const fs::path& run) {
   const std::pair<const char*, const char*> stages[] = {
-      {"semexp-segment", " --backend none"}, {"semexp-annotate", ""}, {"semexp-fuse", ""}};
+      {"semexp-segment", " --backend none"}, {"semexp-annotate", ""}, {"semexp-fuse", ""},
+      {"semexp-metrics", ""}, {"semexp-render", " --width 320 --height 240"}};
   for (const auto& [exe, extra] : stages) {
     const CommandResult r = RunStage(exe, "--run " + run.string() + " --quiet" + extra);
     ASSERT_EQ(r.exit_code, 0) << exe << ": " << r.err;
   }
   EXPECT_TRUE(fs::exists(run / "map" / "map.ot"));
   EXPECT_GT(fs::file_size(run / "map" / "map.bt"), 0u);
+  // No world: metrics of what needs no ground truth, and the map rendered with the flown path.
+  EXPECT_TRUE(fs::exists(run / "metrics" / "iterations.csv"));
+  EXPECT_TRUE(fs::exists(run / "figures" / "map.png"));
+  EXPECT_TRUE(fs::exists(run / "figures" / "plots" / "coverage.png"));
 }
 
-TEST(ImportChain, SegmentAnnotateFuseOnImportedFlights) {
+TEST(ImportChain, SegmentAnnotateFuseMetricsRenderOnImportedFlights) {
   Tum tum;
   ASSERT_EQ(RunStage("semexp-import", tum.Args(tum.dir / "run")).exit_code, 0);
   ExpectChainRuns(tum.dir / "run");
