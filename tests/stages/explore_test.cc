@@ -15,6 +15,7 @@
 #include "pipeline/planner/visibility.h"
 #include "pipeline/world/world.h"
 #include "tests/support/run_command.h"
+#include "tests/support/stage_test.h"
 
 namespace semexp {
 namespace {
@@ -26,9 +27,7 @@ using testing::RunStage;
 using testing::TempDir;
 using testing::WriteText;
 
-std::string World(const std::string& name) {
-  return std::string(SEMEXP_SOURCE_DIR) + "/data/worlds/" + name + ".json";
-}
+std::string World(const std::string& name) { return testing::WorldFile(name); }
 
 // Small and fast: the simple room, 8 iterations, 160 x 120 images.
 std::string SmallArgs(const fs::path& run, int seed = 1) {

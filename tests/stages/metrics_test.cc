@@ -10,6 +10,7 @@
 #include "pipeline/db/database.h"
 #include "pipeline/world/world.h"
 #include "tests/support/run_command.h"
+#include "tests/support/stage_test.h"
 
 namespace semexp {
 namespace {
@@ -19,32 +20,10 @@ using testing::ReadText;
 using testing::RunStage;
 using testing::TempDir;
 
-std::string World(const std::string& name) {
-  return std::string(SEMEXP_SOURCE_DIR) + "/data/worlds/" + name + ".json";
-}
-
-int64_t Count(const fs::path& run, const std::string& sql) {
-  db::Database database = db::Database::Open(run / "run.db");
-  auto q = database.Prepare(sql);
-  EXPECT_TRUE(q.Step());
-  return q.Int64(0);
-}
-
-// Rows of a CSV without its header, split at commas.
+std::string World(const std::string& name) { return testing::WorldFile(name); }
+int64_t Count(const fs::path& run, const std::string& sql) { return testing::QueryInt(run, sql); }
 std::vector<std::vector<std::string>> CsvRows(const fs::path& path) {
-  std::istringstream in(ReadText(path));
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<std::vector<std::string>> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::string field;
-    std::istringstream cells(line);
-    while (std::getline(cells, field, ',')) fields.push_back(field);
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
-    rows.push_back(fields);
-  }
-  return rows;
+  return testing::ReadCsv(path, true);
 }
 
 TEST(Metrics, SmallExploredRun) {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "pipeline/db/database.h"
 #include "tests/support/run_command.h"
+#include "tests/support/stage_test.h"
 
 namespace semexp {
 namespace {
@@ -18,20 +18,12 @@ using testing::ReadText;
 using testing::RunStage;
 using testing::TempDir;
 
-std::string World(const std::string& name) {
-  return std::string(SEMEXP_SOURCE_DIR) + "/data/worlds/" + name + ".json";
-}
-
-double Query(const fs::path& run, const std::string& sql) {
-  db::Database database = db::Database::Open(run / "run.db");
-  auto q = database.Prepare(sql);
-  EXPECT_TRUE(q.Step()) << sql;
-  return q.Double(0);
-}
+using testing::QueryDouble;
+using testing::WorldFile;
 
 // A run through explore → metrics → render (or only explore when `full` is false).
 void MakeRun(const fs::path& run, const std::string& utility, int seed, bool full = true) {
-  ASSERT_EQ(RunStage("semexp-explore", "--quiet --world " + World("simple_room") +
+  ASSERT_EQ(RunStage("semexp-explore", "--quiet --world " + WorldFile("simple_room") +
                                            " --iterations 5 --width 160 --height 120 --utility " +
                                            utility + " --seed " + std::to_string(seed) + " --run " +
                                            run.string())
@@ -43,21 +35,6 @@ void MakeRun(const fs::path& run, const std::string& utility, int seed, bool ful
     const CommandResult r = RunStage(stage, "--quiet --run " + run.string() + " --progress never");
     ASSERT_EQ(r.exit_code, 0) << stage << ": " << r.err;
   }
-}
-
-std::vector<std::vector<std::string>> Csv(const fs::path& path) {
-  std::istringstream in(ReadText(path));
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream c(line);
-    std::string cell;
-    while (std::getline(c, cell, ',')) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    rows.push_back(cells);
-  }
-  return rows;
 }
 
 // Shared by the tests below: built once (each run takes a few seconds).
@@ -85,7 +62,7 @@ TEST_F(Report, Table4EqualsTheRunsMetrics) {
   const fs::path out = *dir_ / "report";
   const CommandResult r = RunStage("semexp-report", "--quiet --out " + out.string() + " " + Runs());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto rows = Csv(out / "table4.csv");
+  const auto rows = testing::ReadCsv(out / "table4.csv", false);
   ASSERT_EQ(rows.size(), 3u);  // header + svoi + volumetric, in first-appearance order
   EXPECT_EQ(rows[0][0], "utility");
   EXPECT_EQ(rows[0][1], "coverage_percent");
@@ -95,9 +72,9 @@ TEST_F(Report, Table4EqualsTheRunsMetrics) {
   EXPECT_EQ(rows[2][0], "volumetric");
 
   const std::string last = "SELECT coverage_bounds FROM iteration_metrics ORDER BY iteration DESC";
-  const double a = 100 * Query(*dir_ / "svoi_1", last);
-  const double b = 100 * Query(*dir_ / "svoi_2", last);
-  const double v = 100 * Query(*dir_ / "vol", last);
+  const double a = 100 * QueryDouble(*dir_ / "svoi_1", last);
+  const double b = 100 * QueryDouble(*dir_ / "svoi_2", last);
+  const double v = 100 * QueryDouble(*dir_ / "vol", last);
   // Two seeds: mean and the 95 % half-width t(1) · s / √2 with s = |a − b| / √2.
   EXPECT_NEAR(std::stod(rows[1][1]), (a + b) / 2, 1e-4);
   EXPECT_NEAR(std::stod(rows[1][4]), 12.7062 * std::abs(a - b) / 2, 1e-3);
@@ -107,9 +84,11 @@ TEST_F(Report, Table4EqualsTheRunsMetrics) {
   const std::string detected =
       "SELECT count(*) FROM object_metrics WHERE detected = 1 AND iteration = "
       "(SELECT max(iteration) FROM iteration_metrics)";
-  EXPECT_NEAR(std::stod(rows[2][2]), Query(*dir_ / "vol", detected), 1e-9);
-  EXPECT_NEAR(std::stod(rows[1][2]),
-              (Query(*dir_ / "svoi_1", detected) + Query(*dir_ / "svoi_2", detected)) / 2, 1e-9);
+  EXPECT_NEAR(std::stod(rows[2][2]), QueryDouble(*dir_ / "vol", detected), 1e-9);
+  EXPECT_NEAR(
+      std::stod(rows[1][2]),
+      (QueryDouble(*dir_ / "svoi_1", detected) + QueryDouble(*dir_ / "svoi_2", detected)) / 2,
+      1e-9);
   EXPECT_EQ(rows[1][8], "4");  // simple_room's objects
 
   const std::string md = ReadText(out / "table4.md");
@@ -132,7 +111,9 @@ TEST_F(Report, Table4EqualsTheRunsMetrics) {
     std::istringstream(line) >> x >> y;
     const std::string at = "SELECT coverage_bounds FROM iteration_metrics WHERE iteration = " +
                            std::to_string(static_cast<int>(x));
-    EXPECT_NEAR(y, 50 * (Query(*dir_ / "svoi_1", at) + Query(*dir_ / "svoi_2", at)), 1e-6) << line;
+    EXPECT_NEAR(y, 50 * (QueryDouble(*dir_ / "svoi_1", at) + QueryDouble(*dir_ / "svoi_2", at)),
+                1e-6)
+        << line;
     ++rows_seen;
   }
   EXPECT_EQ(rows_seen, 6);  // iterations 0..5
