@@ -19,6 +19,7 @@ semexp_stage(render semexp_render_stage)
 semexp_stage(report semexp_report)
 semexp_stage(experiment semexp_experiment)
 semexp_stage(import semexp_import)
+semexp_stage(audit semexp_audit)
 
 # `semexp <stage> ...` dispatches to semexp-<stage>.
 add_executable(semexp semexp/main.cc)

@@ -1,7 +1,8 @@
 # End-to-end tests of each stage executable: tests/stages/<stage>_test.cc → test_stage_<stage>.
 # Each may run any stage binary (to build its inputs), so each depends on all of them.
 set(stage_exes)
-foreach(stage simulate segment annotate fuse explore replay metrics render report experiment import)
+foreach(stage simulate segment annotate fuse explore replay metrics render report
+    experiment import audit)
   if(TARGET semexp-${stage})
     list(APPEND stage_exes semexp-${stage})
   endif()
@@ -12,7 +13,9 @@ set(SEMEXP_STAGE_TEST_LIBS_fuse semexp_world semexp_segmentation
 set(SEMEXP_STAGE_TEST_LIBS_explore semexp_world semexp_metrics semexp_planner)
 set(SEMEXP_STAGE_TEST_LIBS_render semexp_io)
 set(SEMEXP_STAGE_TEST_LIBS_metrics semexp_world)
-foreach(stage simulate segment annotate fuse explore replay metrics render report experiment import)
+set(SEMEXP_STAGE_TEST_LIBS_audit semexp_cloud)
+foreach(stage simulate segment annotate fuse explore replay metrics render report
+    experiment import audit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_test.cc)
     semexp_test(test_stage_${stage} SOURCES ${stage}_test.cc
                 LIBS semexp_db semexp_io ${SEMEXP_STAGE_TEST_LIBS_${stage}})

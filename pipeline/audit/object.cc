@@ -1,0 +1,122 @@
+#include "pipeline/audit/object.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <unordered_map>
+
+namespace semexp::audit {
+namespace {
+
+constexpr const char* kVoxelRowsSql =
+    "SELECT frame, iteration, observed_class, fused_class, fused_conf, visits FROM voxel_updates"
+    " WHERE key_x = ?1 AND key_y = ?2 AND key_z = ?3 ORDER BY id";
+
+struct FrameCounts {
+  int iteration = 0;
+  int64_t observations = 0;
+  int64_t own_class = 0;
+};
+
+}  // namespace
+
+ObjectReport BuildObjectReport(const RunHistory& history, const world::World& world,
+                               const metrics::GroundTruth& truth, const ObjectSelection& selection,
+                               const metrics::Thresholds& thresholds, size_t top_frames) {
+  ObjectReport report;
+  report.selection = selection;
+  const int own = selection.class_id;
+  std::vector<bool> selected(world.objects.size(), false);
+  for (size_t o : selection.objects) selected[o] = true;
+
+  std::map<int, int64_t> finals;
+  std::map<int, ObjectReport::Confusion> confusions;
+  std::set<int> neighbour_classes;
+  std::unordered_map<std::string, FrameCounts> frames;
+  auto rows = history.db().Prepare(kVoxelRowsSql);
+  for (uint64_t i = 0; i < truth.grid.size(); ++i) {
+    const uint32_t* begin = truth.surface_objects.data() + truth.surface_begin[i];
+    const uint32_t* end = truth.surface_objects.data() + truth.surface_begin[i + 1];
+    if (std::none_of(begin, end, [&](uint32_t o) { return selected[o]; })) continue;
+    ++report.surface_voxels;
+    std::set<int> neighbours;  // classes of other objects sharing this voxel
+    for (const uint32_t* o = begin; o != end; ++o) {
+      if (!selected[*o] && world.objects[*o].class_id != own) {
+        neighbours.insert(world.objects[*o].class_id);
+      }
+    }
+
+    rows.Reset();
+    rows.BindAll(static_cast<int>(truth.grid.Key(i, 0)), static_cast<int>(truth.grid.Key(i, 1)),
+                 static_cast<int>(truth.grid.Key(i, 2)));
+    std::optional<int> last;
+    double last_confidence = 0;
+    int last_visits = 0;
+    int64_t updates = 0;
+    std::set<int> ever_confused;
+    while (rows.Step()) {
+      ++updates;
+      FrameCounts& f = frames[rows.Text(0)];
+      f.iteration = static_cast<int>(rows.Int64(1));
+      ++f.observations;
+      if (!rows.IsNull(2) && rows.Int64(2) == own) ++f.own_class;
+      last = rows.IsNull(3) ? std::nullopt : std::optional<int>(static_cast<int>(rows.Int64(3)));
+      last_confidence = rows.IsNull(4) ? 0 : rows.Double(4);
+      last_visits = static_cast<int>(rows.Int64(5));
+      if (last && *last != own && !neighbours.contains(*last)) {
+        ++confusions[*last].updates;
+        ever_confused.insert(*last);
+      }
+    }
+    if (updates == 0) continue;
+    ++report.observed;
+    report.observations += updates;
+    for (int c : ever_confused) ++confusions[c].ever_voxels;
+    if (!last) continue;  // never labelled: counted as observed only
+    ++finals[*last];
+    if (*last == own) {
+      ++report.own;
+      const bool sufficient =
+          last_confidence >= thresholds.confidence || last_visits >= thresholds.visits;
+      report.sufficient += sufficient ? 1 : 0;
+    } else if (neighbours.contains(*last)) {
+      neighbour_classes.insert(*last);
+    } else {
+      ++confusions[*last].final_voxels;
+    }
+  }
+
+  for (const auto& [c, n] : finals) {
+    const Verdict verdict = c == own                        ? Verdict::kOwn
+                            : neighbour_classes.contains(c) ? Verdict::kNeighbour
+                                                            : Verdict::kConfused;
+    report.finals.push_back({c, n, verdict});
+  }
+  std::stable_sort(report.finals.begin(), report.finals.end(),
+                   [](const auto& a, const auto& b) { return a.voxels > b.voxels; });
+  for (auto& [c, confusion] : confusions) {
+    confusion.class_id = c;
+    report.confusions.push_back(confusion);
+  }
+  std::stable_sort(report.confusions.begin(), report.confusions.end(),
+                   [](const auto& a, const auto& b) {
+                     return a.final_voxels != b.final_voxels ? a.final_voxels > b.final_voxels
+                                                             : a.ever_voxels > b.ever_voxels;
+                   });
+
+  for (const auto& [frame, counts] : frames) {
+    report.frames.push_back(
+        {frame, counts.iteration, std::nullopt, counts.observations, counts.own_class});
+  }
+  std::sort(report.frames.begin(), report.frames.end(), [&](const auto& a, const auto& b) {
+    if (a.observations != b.observations) return a.observations > b.observations;
+    const size_t ia = history.FrameIndex(a.frame);
+    const size_t ib = history.FrameIndex(b.frame);
+    return ia != ib ? ia < ib : a.frame < b.frame;
+  });
+  if (report.frames.size() > top_frames) report.frames.resize(top_frames);
+  for (auto& f : report.frames) f.camera_W = history.Camera(f.frame);
+  return report;
+}
+
+}  // namespace semexp::audit

@@ -1,0 +1,18 @@
+// semexp-audit: per-voxel label histories from run.db — one voxel, label flips, one object.
+#include <iostream>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/audit/commands.h"
+
+int main(int argc, char** argv) {
+  semexp::app::Stage stage(
+      "audit",
+      "Answer from RUN/run.db's voxel history why a voxel has its label: "
+      "one voxel's updates, label flips, one object's surface voxels "
+      "(schemas/audit.md).",
+      {"--run", "Run directory (its run.db holds the voxel history)", "run.db"});
+  semexp::audit::Commands commands(stage.cli());
+  return stage.Main(
+      argc, argv, [&] { commands.Check(stage.common().run_dir); },
+      [&](semexp::app::StageContext& ctx) { commands.Run(ctx, std::cout); });
+}
