@@ -13,7 +13,7 @@ DEPS := build-essential cmake pkg-config \
         libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-onnx \
         liblzf-dev liblz4-dev libzstd-dev zlib1g-dev chromium fontconfig fonts-dejavu-core
 
-.PHONY: all deps configure build test paper compat demo clean format tidy
+.PHONY: all deps configure build test paper compat demo clean format tidy bench
 
 all: build
 
@@ -76,6 +76,14 @@ demo: build
 	$(BIN)/semexp-fuse --run $(DEMO_RUN) --fusion max >/dev/null
 	@echo "semexp: demo flight in $(DEMO_RUN)/flight, semantic map $(DEMO_RUN)/map/map.ot" \
 	  "(map_color.ot for octovis, map.bt for any OctoMap tool), records in $(DEMO_RUN)/run.db"
+
+# Issue 8's measurements (tests/bench): builds only the bench and the stages its input run needs
+# (Release), makes a paper-house exploration of BENCH_ITERATIONS and writes
+# reports/bench/bench.{json,md}. Timings are noisy while the machine is busy.
+BENCH_ITERATIONS ?= 120
+bench: configure
+	cmake --build $(BUILD) -j $(JOBS) --target bench
+	tests/bench/run.sh $(BUILD) $(BENCH_ITERATIONS)
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')

@@ -15,7 +15,7 @@ function(semexp_test name)
 endfunction()
 
 foreach(module core db io world render segmentation cloud map planner metrics plot report
-    import stages)
+    import audit stages bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# make bench: the inputs (a paper-house exploration, segmented and annotated, made here so the
+# bench needs nothing from elsewhere), then the measurements → reports/bench/bench.{json,md}.
+# Usage: tests/bench/run.sh BUILD_DIR [ITERATIONS]
+set -euo pipefail
+build=${1:-build}
+iterations=${2:-120}
+bin=$build/bin
+out=reports/bench
+run=$out/run
+mkdir -p "$out"
+# The run is deterministic (seed 1): redo it only when missing or made with other iterations.
+stamp=$run/.bench_iterations
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$iterations" ] || [ ! -d "$run/clouds" ]; then
+  rm -rf "$run"
+  "$bin/semexp-explore" --world data/worlds/paper_house.json --utility svoi \
+    --iterations "$iterations" --seed 1 --run "$run" --quiet
+  "$bin/semexp-segment" --run "$run" --backend synthetic --quiet
+  "$bin/semexp-annotate" --run "$run" --quiet
+  echo "$iterations" >"$stamp"
+fi
+echo "semexp: bench (load $(cut -d' ' -f1 /proc/loadavg)); takes a few minutes"
+"$build/tests/semexp_bench" --run "$run" --out "$out" --paper-runs runs/paper \
+  --description "paper-house svoi exploration, $iterations iterations, seed 1"
+# A sampled profile of the fusion pass (both sides), when perf is installed and allowed.
+if command -v perf >/dev/null 2>&1 &&
+  perf record -q -F 499 -o "$out/fusion.perf" "$build/tests/semexp_bench" --run "$run" \
+    --fusion-only >/dev/null 2>&1; then
+  {
+    printf '\nperf, fusion pass only (reading the clouds, semexp Integrate, then stock\n'
+    printf 'insertPointCloud; share of all samples, self time, top symbols):\n\n```\n'
+    # One awk, no head: under pipefail an early-closing reader would fail the script.
+    perf report -i "$out/fusion.perf" --stdio --sort symbol --no-children 2>/dev/null |
+      awk '/%/ && !/^#/ && n < 14 { print substr($0, 1, 120); n++ }'
+    printf '```\n'
+  } >>"$out/bench.md"
+  rm -f "$out/fusion.perf" "$out/fusion.perf.old"
+fi
+echo "semexp: $out/bench.json, $out/bench.md"
