@@ -45,15 +45,13 @@ plot::Series SeriesOf(const Group& g, const MeanSeries& m, double y_max) {
       s.y_high.push_back(std::min(m.high[i], y_max));
     }
   }
-  s.dashed = g.compat == "seed-code";
+  s.dashed = !g.runs.front()->PaperSetup();
   return s;
 }
 
 }  // namespace
 
-std::string GroupLabel(const Group& group) {
-  return group.compat == "seed-code" ? group.configuration + " (seed code)" : group.configuration;
-}
+std::string GroupLabel(const Group& group) { return group.label; }
 
 MeanSeries MeanOverRuns(const Group& group,
                         double (*value)(const RunData& run, size_t index, const void* arg),

@@ -32,7 +32,7 @@ std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
                                               const std::vector<Group>& groups,
                                               const std::vector<std::string>& classes);
 
-// The label of a group in legends and tables: "svoi", or "svoi (seed code)".
+// The label of a group in legends and tables: "svoi", "svoi (seed code)", "svoi (bayes)".
 std::string GroupLabel(const Group& group);
 
 }  // namespace semexp::report

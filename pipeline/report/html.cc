@@ -1,5 +1,6 @@
 #include "pipeline/report/html.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 
@@ -56,8 +57,8 @@ std::string TableSection(const IndexPage& page) {
   h += "</tr>\n";
   for (const Table4Row& r : page.table) {
     const int count_decimals = r.seeds > 1 ? 1 : 0;
-    h += "<tr>" + Td(r.compat == "seed-code" ? r.configuration + " (seed code)" : r.configuration) +
-         Td(std::to_string(r.seeds)) + Td(FormatSummary(r.coverage_percent, 1)) +
+    h += "<tr>" + Td(r.label) + Td(std::to_string(r.seeds)) +
+         Td(FormatSummary(r.coverage_percent, 1)) +
          Td(FormatSummary(r.detected, count_decimals) + " / " + std::to_string(r.objects)) +
          Td(FormatSummary(r.sufficiently_labelled, count_decimals));
     if (any_ref) {
@@ -119,6 +120,42 @@ std::string FiguresSection(const IndexPage& page) {
   return h + "</div>\n";
 }
 
+std::string StabilitySection(const IndexPage& page) {
+  std::string h =
+      "<h2 id=\"stability\">Label stability</h2>\n<p>How often voxels changed their fused class "
+      "(a flip: two consecutive labelled updates of one voxel with different classes; "
+      "<code>semexp-audit flips</code> lists them voxel by voxel). Also as "
+      "<a href=\"label_stability.csv\">CSV</a>.</p>\n<table>\n<tr><th>configuration</th>"
+      "<th>seed</th><th>fusion</th><th>voxels with history</th><th>updates</th>"
+      "<th>flipped voxels</th><th>flips</th><th>most flipped classes (away / to)</th></tr>\n";
+  for (const RunData* r : page.runs) {
+    if (!r->flips.available) {
+      h += "<tr>" + Td(r->configuration) + Td(std::to_string(r->seed)) + Td(r->fusion) +
+           "<td colspan=\"5\">no voxel history (fused with --history false)</td></tr>\n";
+      continue;
+    }
+    std::vector<std::pair<int64_t, std::string>> by_flips;
+    for (const auto& [name, c] : r->flips.classes) by_flips.emplace_back(-c.first, name);
+    std::sort(by_flips.begin(), by_flips.end());
+    std::string top;
+    for (size_t i = 0; i < by_flips.size() && i < 3; ++i) {
+      const auto& c = r->flips.classes.at(by_flips[i].second);
+      top += (i > 0 ? ", " : "") + by_flips[i].second + " " + std::to_string(c.first) + " / " +
+             std::to_string(c.second);
+    }
+    const double share = r->flips.voxels > 0
+                             ? 100.0 * static_cast<double>(r->flips.flipped_voxels) /
+                                   static_cast<double>(r->flips.voxels)
+                             : 0.0;
+    h += "<tr>" + Td(r->Label()) + Td(std::to_string(r->seed)) + Td(r->fusion) +
+         Td(std::to_string(r->flips.voxels)) + Td(std::to_string(r->flips.updates)) +
+         Td(std::to_string(r->flips.flipped_voxels) + " (" + Fixed(share, 1) + " %)") +
+         Td(std::to_string(r->flips.flips)) + "<td style=\"text-align:left\">" + HtmlEscape(top) +
+         "</td></tr>\n";
+  }
+  return h + "</table>\n";
+}
+
 std::string RunsSection(const IndexPage& page) {
   std::string h =
       "<h2 id=\"runs\">Runs and provenance</h2>\n<table>\n<tr><th>configuration</th>"
@@ -126,9 +163,9 @@ std::string RunsSection(const IndexPage& page) {
       "<th>world</th><th>iterations</th><th>coverage (%)</th><th>detected</th>"
       "<th>sufficient</th></tr>\n";
   for (const RunData* r : page.runs) {
-    h += "<tr>" + Td(r->configuration + (r->compat == "seed-code" ? " (seed code)" : "")) +
-         Td(std::to_string(r->seed)) + Td(r->dir.string()) + Td(r->utility) + Td(r->fusion) +
-         Td(r->world_name) + Td(std::to_string(r->iterations.back().iteration)) +
+    h += "<tr>" + Td(r->Label()) + Td(std::to_string(r->seed)) + Td(r->dir.string()) +
+         Td(r->utility) + Td(r->fusion) + Td(r->world_name) +
+         Td(std::to_string(r->iterations.back().iteration)) +
          Td(Fixed(100.0 * r->iterations.back().coverage_bounds, 1)) +
          Td(std::to_string(r->detected()) + " / " + std::to_string(r->objects.size())) +
          Td(std::to_string(r->sufficiently_labelled())) + "</tr>\n";
@@ -187,6 +224,21 @@ std::string HtmlEscape(const std::string& s) {
   return out;
 }
 
+std::string LabelStabilityCsv(const std::vector<const RunData*>& runs) {
+  std::string csv = "configuration,compat,seed,fusion,class,flips_from,flips_to\n";
+  for (const RunData* r : runs) {
+    if (!r->flips.available) continue;
+    const std::string row =
+        r->configuration + "," + r->compat + "," + std::to_string(r->seed) + "," + r->fusion + ",";
+    csv += row + "(all)," + std::to_string(r->flips.flips) + "," + std::to_string(r->flips.flips) +
+           "\n";
+    for (const auto& [name, c] : r->flips.classes) {
+      csv += row + name + "," + std::to_string(c.first) + "," + std::to_string(c.second) + "\n";
+    }
+  }
+  return csv;
+}
+
 std::string RenderIndex(const IndexPage& page) {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
                   HtmlEscape(page.title) + "</title>\n<style>" + kStyle + "</style>\n<script>" +
@@ -195,7 +247,8 @@ std::string RenderIndex(const IndexPage& page) {
        std::to_string(page.runs.size()) + " runs in " + std::to_string(page.table.size()) +
        " configurations. Every figure links its PNG, SVG, PDF, data and gnuplot script.</p>\n"
        "<p class=\"status\" id=\"figure-status\">figures loading</p>\n";
-  h += TableSection(page) + FindingsSection(page) + FiguresSection(page) + RunsSection(page);
+  h += TableSection(page) + FindingsSection(page) + FiguresSection(page) + StabilitySection(page) +
+       RunsSection(page);
   return h + "</body>\n</html>\n";
 }
 

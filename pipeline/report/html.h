@@ -38,6 +38,10 @@ struct IndexPage {
 
 std::string RenderIndex(const IndexPage& page);
 
+// label_stability.csv: per run its total flips (class "(all)") and flips away from / to each
+// class (configuration,compat,seed,fusion,class,flips_from,flips_to).
+std::string LabelStabilityCsv(const std::vector<const RunData*>& runs);
+
 // &, <, >, " and ' as entities.
 std::string HtmlEscape(const std::string& s);
 

@@ -18,7 +18,7 @@ namespace {
 
 const Group* Find(const std::vector<Group>& groups, const std::string& name) {
   for (const Group& g : groups) {
-    if (g.configuration == name && g.compat != "seed-code") return &g;
+    if (g.configuration == name && g.runs.front()->PaperSetup()) return &g;
   }
   return nullptr;
 }
@@ -129,8 +129,7 @@ void CheckWorlds(const std::vector<RunData>& runs, bool force) {
 }
 
 std::string MapFileName(const RunData& r) {
-  return r.configuration + (r.compat == "seed-code" ? "_seed_code" : "") + "_seed" +
-         std::to_string(r.seed) + ".png";
+  return r.Slug() + "_seed" + std::to_string(r.seed) + ".png";
 }
 
 }  // namespace
@@ -155,9 +154,9 @@ void Report(const ReportOptions& options, app::StageContext& ctx) {
       Require(fs::weakly_canonical(runs[i].dir) != fs::weakly_canonical(runs[j].dir),
               runs[i].dir.string(), "", "run given twice");
       Require(!(runs[i].configuration == runs[j].configuration &&
-                runs[i].compat == runs[j].compat && runs[i].seed == runs[j].seed),
+                runs[i].Label() == runs[j].Label() && runs[i].seed == runs[j].seed),
               runs[i].dir.string(), "seed",
-              "same configuration '" + runs[i].configuration + "' and seed " +
+              "same configuration '" + runs[i].Label() + "' and seed " +
                   std::to_string(runs[i].seed) + " as " + runs[j].dir.string());
     }
   }
@@ -197,9 +196,8 @@ void Report(const ReportOptions& options, app::StageContext& ctx) {
       continue;
     }
     fs::copy_file(*map, figures.path() / "maps" / MapFileName(*r));
-    page.maps.push_back({r->configuration + (r->compat == "seed-code" ? " (seed code)" : "") +
-                             ", seed " + std::to_string(r->seed),
-                         "figures/maps/" + MapFileName(*r)});
+    page.maps.push_back(
+        {r->Label() + ", seed " + std::to_string(r->seed), "figures/maps/" + MapFileName(*r)});
   }
 
   for (const RunData& r : runs) {
@@ -211,11 +209,13 @@ void Report(const ReportOptions& options, app::StageContext& ctx) {
   WriteFileAtomic(ctx.run_dir / "table4.md", Table4Markdown(page.table));
   WriteFileAtomic(ctx.run_dir / "table4.tex", Table4Latex(page.table));
   WriteFileAtomic(ctx.run_dir / "table4.csv", Table4Csv(page.table));
+  WriteFileAtomic(ctx.run_dir / "label_stability.csv", LabelStabilityCsv(page.runs));
   WriteFileAtomic(ctx.run_dir / "index.html", RenderIndex(page));
   for (const auto& entry : fs::recursive_directory_iterator(ctx.run_dir / "figures")) {
     if (entry.is_regular_file()) ctx.run->AddArtifact(db::Role::kOut, entry.path());
   }
-  for (const char* f : {"table4.md", "table4.tex", "table4.csv", "index.html"}) {
+  for (const char* f :
+       {"table4.md", "table4.tex", "table4.csv", "label_stability.csv", "index.html"}) {
     ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / f);
   }
   ctx.Log("report of " + std::to_string(runs.size()) + " runs (" + std::to_string(groups.size()) +

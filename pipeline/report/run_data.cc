@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "pipeline/audit/flips.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
 #include "pipeline/core/labels.h"
@@ -67,6 +68,24 @@ void ReadConfiguration(RunData& run) {
   if (run.configuration.empty()) run.configuration = run.dir.filename().string();
 }
 
+std::string ClassName(const LabelSet& labels, int id) {
+  return labels.Contains(id) ? labels.at(id).name : std::to_string(id);
+}
+
+void ReadFlips(db::Database& db, const LabelSet& labels, RunData& run) {
+  auto any = db.Prepare("SELECT EXISTS (SELECT 1 FROM voxel_updates)");
+  if (!any.Step() || any.Int64(0) == 0) return;
+  const audit::FlipSummary summary = audit::SummarizeFlips(db);
+  run.flips.available = true;
+  run.flips.voxels = summary.voxels;
+  run.flips.updates = summary.updates;
+  run.flips.flipped_voxels = summary.flipped_voxels;
+  run.flips.flips = summary.flips;
+  for (const auto& [id, c] : summary.classes) {
+    run.flips.classes[ClassName(labels, id)] = {c.from, c.to};
+  }
+}
+
 void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
   auto it = db.Prepare(
       "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
@@ -87,6 +106,7 @@ void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
           "empty (run semexp-metrics first)");
 
   const LabelSet labels = LabelSet::LoadNamed(io::ReadFlight(run.dir / "flight").label_set);
+  ReadFlips(db, labels, run);
   auto cl = db.Prepare(
       "SELECT iteration, class_id, occupied_voxels FROM class_metrics ORDER BY class_id, "
       "iteration");
@@ -95,7 +115,7 @@ void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
     const int64_t i = cl.Int64(0) - first;
     const int id = static_cast<int>(cl.Int64(1));
     if (i < 0 || i >= static_cast<int64_t>(run.iterations.size())) continue;
-    const std::string name = labels.Contains(id) ? labels.at(id).name : std::to_string(id);
+    const std::string name = ClassName(labels, id);
     auto& series = run.class_voxels[name];
     series.resize(run.iterations.size(), 0);
     series[static_cast<size_t>(i)] = cl.Int64(2);
@@ -155,11 +175,10 @@ int RunData::sufficiently_labelled() const {
 std::vector<Group> GroupRuns(const std::vector<RunData>& runs) {
   std::vector<Group> groups;
   for (const RunData& run : runs) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
-      return g.configuration == run.configuration && g.compat == run.compat;
-    });
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const Group& g) { return g.label == run.Label(); });
     if (it == groups.end()) {
-      groups.push_back({run.configuration, run.compat, {}});
+      groups.push_back({run.configuration, run.Label(), {}});
       it = std::prev(groups.end());
     }
     it->runs.push_back(&run);
@@ -169,6 +188,24 @@ std::vector<Group> GroupRuns(const std::vector<RunData>& runs) {
                      [](const RunData* a, const RunData* b) { return a->seed < b->seed; });
   }
   return groups;
+}
+
+std::string RunData::Label() const {
+  std::vector<std::string> variants;
+  if (compat == "seed-code") variants.emplace_back("seed code");
+  if (fusion == "bayes") variants.emplace_back("bayes");
+  std::string label = configuration;
+  for (size_t i = 0; i < variants.size(); ++i) {
+    label += (i == 0 ? " (" : ", ") + variants[i];
+  }
+  return variants.empty() ? label : label + ")";
+}
+
+std::string RunData::Slug() const {
+  std::string slug = configuration;
+  if (compat == "seed-code") slug += "_seed_code";
+  if (fusion == "bayes") slug += "_bayes";
+  return slug;
 }
 
 RunData LoadRunData(const fs::path& run_dir) {

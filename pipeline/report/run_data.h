@@ -49,6 +49,17 @@ struct Fingerprint {
   std::string sha256;  // as recorded in run.db artifacts (or computed)
 };
 
+// Label flips of the run's voxel history (pipeline/audit/flips.h), when fuse recorded one.
+struct FlipStats {
+  bool available = false;  // false: no voxel_updates (fused with --history false)
+  int64_t voxels = 0;      // voxels with recorded updates
+  int64_t updates = 0;
+  int64_t flipped_voxels = 0;
+  int64_t flips = 0;
+  // Class name → (flips away from it, flips to it), classes with a flip only.
+  std::map<std::string, std::pair<int64_t, int64_t>> classes;
+};
+
 struct RunData {
   std::filesystem::path dir;
   std::string configuration;  // explore --name, else the utility, else the directory name
@@ -66,19 +77,25 @@ struct RunData {
   std::vector<StageRow> stages;    // last ok run of each stage, in stage order
   std::vector<Fingerprint> fingerprints;
   std::vector<std::filesystem::path> map_figures;  // RUN/figures/map.png, snapshot_*.png
-
+  FlipStats flips;
   int detected() const;
   int sufficiently_labelled() const;
+  // The row name in tables and legends: the configuration, with "(seed code)" for the authors'
+  // code variant and "(bayes)" for Bayesian fusion; Slug() the same as a file-name part.
+  std::string Label() const;
+  std::string Slug() const;
+  // The paper's setup (its code-free variant, max fusion): the paper's numbers apply.
+  bool PaperSetup() const { return compat != "seed-code" && fusion != "bayes"; }
 };
 
 // The runs of one configuration (its seeds).
 struct Group {
   std::string configuration;
-  std::string compat;                // runs of the authors' code variant are their own group
+  std::string label;  // RunData::Label(): variants (seed code, bayes) are their own groups
   std::vector<const RunData*> runs;  // ascending seed
 };
 
-// Groups runs by configuration and compat, in the order configurations first appear in `runs`.
+// Groups runs by Label(), in the order configurations first appear in `runs`.
 std::vector<Group> GroupRuns(const std::vector<RunData>& runs);
 
 // Reads a run. Throws Error naming RUN/run.db and the stage to run first when the run has no

@@ -40,9 +40,7 @@ std::string LatexSummary(const Summary& s, int decimals) {
   return out + "$";
 }
 
-std::string Name(const Table4Row& r) {
-  return r.compat == "seed-code" ? r.configuration + " (seed code)" : r.configuration;
-}
+std::string Name(const Table4Row& r) { return r.label; }
 
 }  // namespace
 
@@ -57,7 +55,8 @@ std::vector<Table4Row> BuildTable4(const std::vector<Group>& groups,
   for (const Group& g : groups) {
     Table4Row row;
     row.configuration = g.configuration;
-    row.compat = g.runs.front()->compat;
+    row.label = g.label;
+    row.slug = g.runs.front()->Slug();
     row.seeds = static_cast<int>(g.runs.size());
     row.objects = static_cast<int>(g.runs.front()->objects.size());
     std::vector<double> coverage, detected, sufficient;
@@ -70,7 +69,9 @@ std::vector<Table4Row> BuildTable4(const std::vector<Group>& groups,
     row.detected = Summarize(detected);
     row.sufficiently_labelled = Summarize(sufficient);
     for (const ReferenceRow& ref : reference) {
-      if (ref.configuration == g.configuration && row.compat != "seed-code") row.reference = ref;
+      if (ref.configuration == g.configuration && g.runs.front()->PaperSetup()) {
+        row.reference = ref;
+      }
     }
     rows.push_back(std::move(row));
   }
@@ -157,8 +158,7 @@ std::string Table4Csv(const std::vector<Table4Row>& rows) {
       "detected_ci95,sufficiently_labelled_ci95,seeds,objects\n";
   auto ci = [](const Summary& s) { return s.n > 1 ? Fixed(s.half_width, 4) : std::string(); };
   for (const Table4Row& r : rows) {
-    const std::string name =
-        r.compat == "seed-code" ? r.configuration + "_seed_code" : r.configuration;
+    const std::string& name = r.slug;
     csv += name + "," + Fixed(r.coverage_percent.mean, 4) + "," + Fixed(r.detected.mean, 4) + "," +
            Fixed(r.sufficiently_labelled.mean, 4) + "," + ci(r.coverage_percent) + "," +
            ci(r.detected) + "," + ci(r.sufficiently_labelled) + "," + std::to_string(r.seeds) +

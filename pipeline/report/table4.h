@@ -23,7 +23,8 @@ struct ReferenceRow {
 
 struct Table4Row {
   std::string configuration;
-  std::string compat;  // none | seed-code
+  std::string label;  // RunData::Label()
+  std::string slug;   // RunData::Slug(): the CSV's utility column
   int seeds = 0;
   int objects = 0;           // ground-truth objects (of the first run)
   Summary coverage_percent;  // final iteration's coverage of the bounds, %

@@ -126,12 +126,31 @@ TEST_F(Report, Table4EqualsTheRunsMetrics) {
   EXPECT_FALSE(fs::exists(out / "figures" / "fig15_coverage_interest.png"))
       << "no configuration with an object of interest";
 
+  // Label stability: each run's flips, counted here independently with a window query.
+  const auto flips = testing::ReadCsv(out / "label_stability.csv", true);
+  const std::string flip_sql =
+      "SELECT count(*) FROM (SELECT fused_class, LAG(fused_class) OVER (PARTITION BY key_x, "
+      "key_y, key_z, stage_run_id ORDER BY id) AS prev FROM voxel_updates) WHERE fused_class IS "
+      "NOT NULL AND prev IS NOT NULL AND fused_class != prev";
+  int all_rows = 0;
+  for (const auto& row : flips) {
+    ASSERT_EQ(row.size(), 7u);
+    if (row[4] != "(all)") continue;
+    ++all_rows;
+    const fs::path run = *dir_ / (row[0] == "volumetric" ? "vol" : "svoi_" + row[2]);
+    EXPECT_EQ(std::stoll(row[5]), testing::QueryInt(run, flip_sql)) << row[0] << " " << row[2];
+    EXPECT_EQ(row[3], "max");
+  }
+  EXPECT_EQ(all_rows, 3);
+  EXPECT_NE(ReadText(out / "index.html").find("Label stability"), std::string::npos);
+
   // Same inputs, same bytes.
   const fs::path again = *dir_ / "report2";
   ASSERT_EQ(RunStage("semexp-report", "--quiet --out " + again.string() + " " + Runs()).exit_code,
             0);
-  for (const char* f : {"table4.md", "table4.tex", "table4.csv", "figures/fig13_coverage.png",
-                        "figures/fig13_coverage.pdf", "figures/fig13_coverage.svg"}) {
+  for (const char* f :
+       {"table4.md", "table4.tex", "table4.csv", "label_stability.csv",
+        "figures/fig13_coverage.png", "figures/fig13_coverage.pdf", "figures/fig13_coverage.svg"}) {
     EXPECT_EQ(ReadText(out / f), ReadText(again / f)) << f;
   }
   // The page differs only where it names its own directory.
