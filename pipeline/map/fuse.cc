@@ -81,20 +81,7 @@ FuseOptions RecordedFuseOptions(db::Database& database, const fs::path& run_dir)
 }
 
 void FuseOptions::Check() {
-  if (fusion == "max") {
-    integrator.fusion = Fusion::kMax;
-  } else if (fusion == "bayes") {
-    integrator.fusion = Fusion::kBayes;
-  } else {
-    throw UsageError("--fusion", "expected max or bayes, got '" + fusion + "'");
-  }
-  if (compat == "seed-code") {
-    // The authors' octomap generator: free space carved to 3 m, points beyond range dropped.
-    integrator.carve_range = std::min(3.0, integrator.max_range);
-    integrator.carve_far_points = false;
-  } else if (compat != "none") {
-    throw UsageError("--compat", "expected none or seed-code, got '" + compat + "'");
-  }
+  ApplyFusionAndCompat(fusion, compat, integrator);
   if (snapshot_every < 1) throw UsageError("--snapshot-every", "expected >= 1");
   integrator.Check();
 }

@@ -15,6 +15,24 @@ constexpr uint8_t kOccupied = 2;
 
 }  // namespace
 
+void ApplyFusionAndCompat(const std::string& fusion, const std::string& compat,
+                          IntegratorOptions& options) {
+  if (fusion == "max") {
+    options.fusion = Fusion::kMax;
+  } else if (fusion == "bayes") {
+    options.fusion = Fusion::kBayes;
+  } else {
+    throw UsageError("--fusion", "expected max or bayes, got '" + fusion + "'");
+  }
+  if (compat == "seed-code") {
+    // The authors' octomap generator: free space carved to 3 m, points beyond range dropped.
+    options.carve_range = std::min(3.0, options.max_range);
+    options.carve_far_points = false;
+  } else if (compat != "none") {
+    throw UsageError("--compat", "expected none or seed-code, got '" + compat + "'");
+  }
+}
+
 void IntegratorOptions::Check() const {
   if (!(resolution > 0.001 && resolution < 10))
     throw UsageError("--resolution", "expected 0.001..10 m");

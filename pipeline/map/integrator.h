@@ -34,6 +34,12 @@ struct IntegratorOptions {
   void Check() const;  // throws UsageError naming the option
 };
 
+// Applies the --fusion (max | bayes) and --compat (none | seed-code) values that semexp-fuse and
+// semexp-explore share: seed-code is the authors' map (free space carved to 3 m, points beyond
+// range ignored). Throws UsageError naming the option.
+void ApplyFusionAndCompat(const std::string& fusion, const std::string& compat,
+                          IntegratorOptions& options);
+
 // One semantic update of one voxel in one frame (the voxel_updates row).
 struct VoxelUpdate {
   octomap::OcTreeKey key;

@@ -83,20 +83,8 @@ void ExploreOptions::Check() {
     throw UsageError("--clip-far", "expected 0 < clip-near < clip-far <= 13.1");
   }
   if (!(frame_period > 0)) throw UsageError("--frame-period", "expected > 0");
-  if (fusion == "max") {
-    integrator.fusion = map::Fusion::kMax;
-  } else if (fusion == "bayes") {
-    integrator.fusion = map::Fusion::kBayes;
-  } else {
-    throw UsageError("--fusion", "expected max or bayes");
-  }
-  if (compat == "seed-code") {
-    utility_params.seed_code = true;
-    integrator.carve_range = std::min(3.0, integrator.max_range);
-    integrator.carve_far_points = false;
-  } else if (compat != "none") {
-    throw UsageError("--compat", "expected none or seed-code");
-  }
+  map::ApplyFusionAndCompat(fusion, compat, integrator);
+  utility_params.seed_code = compat == "seed-code";  // the authors' utilities too
   view.Check();
   planner.Check();
   utility_params.Check();
