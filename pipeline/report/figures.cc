@@ -11,10 +11,6 @@
 namespace semexp::report {
 namespace {
 
-double Coverage(const RunData& run, size_t i, const void*) {
-  return 100.0 * run.iterations[i].coverage_bounds;
-}
-
 double ClassVoxels(const RunData& run, size_t i, const void* arg) {
   const auto& name = *static_cast<const std::string*>(arg);
   const auto it = run.class_voxels.find(name);
@@ -50,6 +46,10 @@ plot::Series SeriesOf(const Group& g, const MeanSeries& m, double y_max) {
 }
 
 }  // namespace
+
+double CoveragePercent(const RunData& run, size_t index, const void* /*arg*/) {
+  return 100.0 * run.iterations[index].coverage_bounds;
+}
 
 std::string GroupLabel(const Group& group) { return group.label; }
 
@@ -102,7 +102,7 @@ std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
     p.ymax = 100;
     for (const Group& g : groups) {
       if (all || !HasInterest(g))
-        p.series.push_back(SeriesOf(g, MeanOverRuns(g, Coverage, nullptr), 100.0));
+        p.series.push_back(SeriesOf(g, MeanOverRuns(g, CoveragePercent, nullptr), 100.0));
     }
     plot::WritePlot(dir, p);
   };

@@ -37,12 +37,6 @@ window.addEventListener('load', function () {
 });
 )";
 
-std::string Fixed(double v, int decimals) {
-  std::array<char, 64> buf{};
-  std::snprintf(buf.data(), buf.size(), "%.*f", decimals, v);
-  return buf.data();
-}
-
 std::string Td(const std::string& s) { return "<td>" + HtmlEscape(s) + "</td>"; }
 
 std::string TableSection(const IndexPage& page) {
@@ -63,7 +57,7 @@ std::string TableSection(const IndexPage& page) {
          Td(FormatSummary(r.sufficiently_labelled, count_decimals));
     if (any_ref) {
       if (r.reference) {
-        h += Td(Fixed(r.reference->coverage_percent, 1)) +
+        h += Td(FormatFixed(r.reference->coverage_percent, 1)) +
              Td(std::to_string(r.reference->detected)) +
              Td(std::to_string(r.reference->sufficiently_labelled));
       } else {
@@ -149,7 +143,7 @@ std::string StabilitySection(const IndexPage& page) {
                              : 0.0;
     h += "<tr>" + Td(r->Label()) + Td(std::to_string(r->seed)) + Td(r->fusion) +
          Td(std::to_string(r->flips.voxels)) + Td(std::to_string(r->flips.updates)) +
-         Td(std::to_string(r->flips.flipped_voxels) + " (" + Fixed(share, 1) + " %)") +
+         Td(std::to_string(r->flips.flipped_voxels) + " (" + FormatFixed(share, 1) + " %)") +
          Td(std::to_string(r->flips.flips)) + "<td style=\"text-align:left\">" + HtmlEscape(top) +
          "</td></tr>\n";
   }
@@ -166,7 +160,7 @@ std::string RunsSection(const IndexPage& page) {
     h += "<tr>" + Td(r->Label()) + Td(std::to_string(r->seed)) + Td(r->dir.string()) +
          Td(r->utility) + Td(r->fusion) + Td(r->world_name) +
          Td(std::to_string(r->iterations.back().iteration)) +
-         Td(Fixed(100.0 * r->iterations.back().coverage_bounds, 1)) +
+         Td(FormatFixed(100.0 * r->iterations.back().coverage_bounds, 1)) +
          Td(std::to_string(r->detected()) + " / " + std::to_string(r->objects.size())) +
          Td(std::to_string(r->sufficiently_labelled())) + "</tr>\n";
   }
@@ -177,9 +171,10 @@ std::string RunsSection(const IndexPage& page) {
          "hashes</summary>\n<table>\n<tr><th>stage</th><th>version</th><th>started (UTC)</th>"
          "<th>wall (s)</th><th>peak RSS (MiB)</th><th>command line</th></tr>\n";
     for (const StageRow& s : r->stages) {
-      h += "<tr>" + Td(s.stage) + Td(s.version) + Td(s.started_at) + Td(Fixed(s.wall_seconds, 1)) +
-           Td(Fixed(s.peak_rss_mb, 0)) + "<td style=\"text-align:left\"><code>" +
-           HtmlEscape(s.command_line) + "</code></td></tr>\n";
+      h += "<tr>" + Td(s.stage) + Td(s.version) + Td(s.started_at) +
+           Td(FormatFixed(s.wall_seconds, 1)) + Td(FormatFixed(s.peak_rss_mb, 0)) +
+           "<td style=\"text-align:left\"><code>" + HtmlEscape(s.command_line) +
+           "</code></td></tr>\n";
     }
     h += "</table>\n<table>\n<tr><th>file</th><th>sha256</th></tr>\n";
     for (const Fingerprint& f : r->fingerprints) {

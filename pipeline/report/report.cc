@@ -23,25 +23,22 @@ const Group* Find(const std::vector<Group>& groups, const std::string& name) {
   return nullptr;
 }
 
-std::string Pct(double v) { return FormatSummary(Summary{v, 0, 1}, 1) + " %"; }
+std::string Pct(double v) { return FormatFixed(v, 1) + " %"; }
 
 double MeanFinal(const Group& g, double (*f)(const RunData&)) {
   double sum = 0;
   for (const RunData* r : g.runs) sum += f(*r);
   return sum / static_cast<double>(g.runs.size());
 }
-double FinalCoverage(const RunData& r) { return 100.0 * r.iterations.back().coverage_bounds; }
+double FinalCoverage(const RunData& r) {
+  return CoveragePercent(r, r.iterations.size() - 1, nullptr);
+}
 double Detected(const RunData& r) { return r.detected(); }
 double Sufficient(const RunData& r) { return r.sufficiently_labelled(); }
 
 // First iteration at which the group's mean coverage reaches `percent`, or -1.
 int FirstReaching(const Group& g, double percent) {
-  const MeanSeries m = MeanOverRuns(
-      g,
-      [](const RunData& r, size_t i, const void*) {
-        return 100.0 * r.iterations[i].coverage_bounds;
-      },
-      nullptr);
+  const MeanSeries m = MeanOverRuns(g, CoveragePercent, nullptr);
   for (size_t i = 0; i < m.x.size(); ++i) {
     if (m.mean[i] >= percent) return static_cast<int>(m.x[i]);
   }
@@ -73,8 +70,7 @@ std::vector<Finding> CheckClaims(const std::vector<Group>& groups) {
           }
         }
       }
-      std::string ours = std::string(name) + ": " + FormatSummary(Summary{d, 0, 1}, 1) + " of " +
-                         std::to_string(n);
+      std::string ours = std::string(name) + ": " + FormatFixed(d, 1) + " of " + std::to_string(n);
       if (!missed.empty()) {
         ours += "; not detected:";
         for (const std::string& m : missed) ours += " " + m;
@@ -99,9 +95,7 @@ std::vector<Finding> CheckClaims(const std::vector<Group>& groups) {
     const double a = MeanFinal(*svoi, Sufficient);
     const double b = MeanFinal(*person, Sufficient);
     out.push_back({"svoi_person sufficiently labels more objects than svoi (paper: 9 vs 8)",
-                   "svoi_person " + FormatSummary(Summary{b, 0, 1}, 1) + ", svoi " +
-                       FormatSummary(Summary{a, 0, 1}, 1),
-                   b > a});
+                   "svoi_person " + FormatFixed(b, 1) + ", svoi " + FormatFixed(a, 1), b > a});
   }
   if (const Group* vol = Find(groups, "volumetric"); vol != nullptr && svoi != nullptr) {
     const int a = FirstReaching(*svoi, 85.0);

@@ -10,12 +10,6 @@
 namespace semexp::report {
 namespace {
 
-std::string Fixed(double v, int decimals) {
-  std::array<char, 64> buf{};
-  std::snprintf(buf.data(), buf.size(), "%.*f", decimals, v);
-  return buf.data();
-}
-
 // Counts are integers for one seed, means with a decimal for several.
 std::string Count(const Summary& s, const std::string& pm = "±") {
   return FormatSummary(s, s.n > 1 ? 1 : 0, pm);
@@ -31,12 +25,12 @@ std::string Latex(const std::string& s) {
 }
 
 std::string LatexSummary(const Summary& s, int decimals) {
-  if (s.n <= 1) return Fixed(s.mean, decimals);
+  if (s.n <= 1) return FormatFixed(s.mean, decimals);
   // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
   std::string out = "$";
-  out += Fixed(s.mean, decimals);
+  out += FormatFixed(s.mean, decimals);
   out += " \\pm ";
-  out += Fixed(s.half_width, decimals);
+  out += FormatFixed(s.half_width, decimals);
   return out + "$";
 }
 
@@ -44,9 +38,16 @@ std::string Name(const Table4Row& r) { return r.label; }
 
 }  // namespace
 
+std::string FormatFixed(double v, int decimals) {
+  std::array<char, 64> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.*f", decimals, v);
+  return buf.data();
+}
+
 std::string FormatSummary(const Summary& s, int decimals, const std::string& plus_minus) {
-  if (s.n <= 1) return Fixed(s.mean, decimals);
-  return Fixed(s.mean, decimals) + " " + plus_minus + " " + Fixed(s.half_width, decimals);
+  if (s.n <= 1) return FormatFixed(s.mean, decimals);
+  return FormatFixed(s.mean, decimals) + " " + plus_minus + " " +
+         FormatFixed(s.half_width, decimals);
 }
 
 std::vector<Table4Row> BuildTable4(const std::vector<Group>& groups,
@@ -124,7 +125,7 @@ std::string Table4Markdown(const std::vector<Table4Row>& rows) {
     if (any_reference) {
       if (r.reference) {
         md += ' ';
-        md += Fixed(r.reference->coverage_percent, 1) + " | " +
+        md += FormatFixed(r.reference->coverage_percent, 1) + " | " +
               std::to_string(r.reference->detected) + " | " +
               std::to_string(r.reference->sufficiently_labelled) + " |";
       } else {
@@ -156,13 +157,13 @@ std::string Table4Csv(const std::vector<Table4Row>& rows) {
   std::string csv =
       "utility,coverage_percent,detected_objects,sufficiently_labelled,coverage_ci95,"
       "detected_ci95,sufficiently_labelled_ci95,seeds,objects\n";
-  auto ci = [](const Summary& s) { return s.n > 1 ? Fixed(s.half_width, 4) : std::string(); };
+  auto ci = [](const Summary& s) { return s.n > 1 ? FormatFixed(s.half_width, 4) : std::string(); };
   for (const Table4Row& r : rows) {
     const std::string& name = r.slug;
-    csv += name + "," + Fixed(r.coverage_percent.mean, 4) + "," + Fixed(r.detected.mean, 4) + "," +
-           Fixed(r.sufficiently_labelled.mean, 4) + "," + ci(r.coverage_percent) + "," +
-           ci(r.detected) + "," + ci(r.sufficiently_labelled) + "," + std::to_string(r.seeds) +
-           "," + std::to_string(r.objects) + "\n";
+    csv += name + "," + FormatFixed(r.coverage_percent.mean, 4) + "," +
+           FormatFixed(r.detected.mean, 4) + "," + FormatFixed(r.sufficiently_labelled.mean, 4) +
+           "," + ci(r.coverage_percent) + "," + ci(r.detected) + "," + ci(r.sufficiently_labelled) +
+           "," + std::to_string(r.seeds) + "," + std::to_string(r.objects) + "\n";
   }
   return csv;
 }

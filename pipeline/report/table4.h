@@ -47,6 +47,9 @@ std::string Table4Latex(const std::vector<Table4Row>& rows);
 // seed), seeds, objects.
 std::string Table4Csv(const std::vector<Table4Row>& rows);
 
+// `v` with `decimals` digits after the point ("%.*f").
+std::string FormatFixed(double v, int decimals);
+
 // "95.6" for one seed, "95.6 ± 1.2" for several (`decimals` digits).
 std::string FormatSummary(const Summary& s, int decimals, const std::string& plus_minus = "±");
 
