@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "pipeline/core/error.h"
 #include "pipeline/map/fusion.h"
-#include "pipeline/map/ray.h"
 
 namespace semexp::map {
 namespace {
@@ -58,6 +58,7 @@ void IntegratorOptions::Check() const {
   }
   if (!(bayes_floor > 0 && bayes_floor < 0.1F))
     throw UsageError("--bayes-floor", "expected 0 < f < 0.1");
+  if (threads < 1 || threads > 16) throw UsageError("--threads", "expected 1 to 16");
 }
 
 Integrator::Integrator(SemanticOcTree& tree, const IntegratorOptions& options)
@@ -67,33 +68,31 @@ Integrator::Integrator(SemanticOcTree& tree, const IntegratorOptions& options)
   tree_.setClampingThresMin(options.clamp_min);
   tree_.setClampingThresMax(options.clamp_max);
   tree_.setOccupancyThres(options.occupancy_threshold);
-  // Every key a frame touches lies within max_range of the sensor, plus a voxel of rounding.
-  half_ = static_cast<int>(std::ceil(options.max_range / options.resolution)) + 2;
+  // Every key a frame touches lies within max_range of the sensor, plus a voxel of rounding and
+  // the two cells TraceRayInGrid keeps free at the edge.
+  half_ = static_cast<int>(std::ceil(options.max_range / options.resolution)) + 3;
   side_ = 2 * half_ + 1;
+  grid_.side = side_;
+  grid_.stride[2] = 1;
+  grid_.stride[1] = side_;
+  grid_.stride[0] = static_cast<int64_t>(side_) * side_;
   const size_t cells = static_cast<size_t>(side_) * side_ * side_;
   state_.assign(cells, 0);
   slot_.assign(cells, -1);
+  free_.resize(static_cast<size_t>(std::max(0, options.threads - 1)));
+  for (auto& grid : free_) grid.assign(cells, 0);
 }
 
 void Integrator::ResetGrid(const octomap::OcTreeKey& centre) {
   std::fill(state_.begin(), state_.end(), 0);
+  for (auto& grid : free_) std::fill(grid.begin(), grid.end(), 0);
   for (int64_t cell : touched_) slot_[static_cast<size_t>(cell)] = -1;
   touched_.clear();
   for (auto& acc : accumulators_) {
     acc.points = 0;
     acc.sums.clear();
   }
-  for (unsigned i = 0; i < 3; ++i) {
-    base_[i] = static_cast<octomap::key_type>(std::max(0, static_cast<int>(centre[i]) - half_));
-  }
-}
-
-int64_t Integrator::Index(const octomap::OcTreeKey& key) const {
-  const int x = static_cast<int>(key[0]) - base_[0];
-  const int y = static_cast<int>(key[1]) - base_[1];
-  const int z = static_cast<int>(key[2]) - base_[2];
-  if (x < 0 || y < 0 || z < 0 || x >= side_ || y >= side_ || z >= side_) return -1;
-  return (static_cast<int64_t>(x) * side_ + y) * side_ + z;
+  for (unsigned i = 0; i < 3; ++i) grid_.base[i] = std::max(0, static_cast<int>(centre[i]) - half_);
 }
 
 void Integrator::Observe(int64_t cell, const cloud::AnnotatedPoint& p, bool has_topk) {
@@ -124,6 +123,52 @@ void Integrator::Observe(int64_t cell, const cloud::AnnotatedPoint& p, bool has_
   }
 }
 
+void Integrator::TraceRange(const cloud::AnnotatedCloud& cloud, const octomap::point3d& origin,
+                            const octomap::OcTreeKey& origin_key, size_t begin, size_t end,
+                            uint8_t* free) {
+  const double max_range = options_.max_range;
+  const double carve = options_.carve_range;
+  auto mark = [free](int64_t cell) { free[cell] = kFree; };
+  // Rays whose ends lie at the grid's edge (never at 0.15 m / 5 m; kept for safety) go through
+  // TraceRay with a checked index.
+  auto mark_key = [this, free](const octomap::OcTreeKey& key) {
+    const int64_t cell = Index(key);
+    if (cell >= 0) free[cell] = kFree;
+  };
+  // Traces to `to`; true when `to` lies in the tree, its key in `key_to`.
+  octomap::OcTreeKey key_to;
+  auto trace = [&](const octomap::point3d& to) {
+    const GridRay result = TraceRayInGrid(tree_, grid_, origin, origin_key, to, key_to, mark);
+    if (result == GridRay::kOutsideGrid) TraceRay(tree_, origin, to, mark_key);
+    return result != GridRay::kOutsideTree;
+  };
+  for (size_t i = begin; i < end; ++i) {
+    const cloud::AnnotatedPoint& pt = cloud.points[i];
+    const octomap::point3d p(pt.p_W.x(), pt.p_W.y(), pt.p_W.z());
+    const double distance = (p - origin).norm();
+    int64_t end_cell = -1;
+    if (distance <= max_range) {
+      // A surface: free space up to it (or up to the carve range), the end voxel occupied.
+      // The ray to the surface itself already found the surface's key.
+      bool inside = false;
+      if (distance <= carve) {
+        inside = trace(p);
+      } else {
+        trace(origin + (p - origin).normalized() * static_cast<float>(carve));
+        inside = tree_.coordToKeyChecked(p, key_to);
+      }
+      if (inside) {
+        end_cell = Index(key_to);
+        if (end_cell < 0) end_cell = -2;
+      }
+    } else if (options_.carve_far_points) {
+      // No surface within range: carve along the ray only (OctoMap's maxrange behaviour).
+      trace(origin + (p - origin).normalized() * static_cast<float>(carve));
+    }
+    end_cell_[i] = end_cell;
+  }
+}
+
 void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<VoxelUpdate>* updates) {
   const Eigen::Vector3d o = cloud.T_W_C.translation();
   const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()),
@@ -134,39 +179,31 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
   }
   ResetGrid(origin_key);
 
-  auto mark_free = [this](const octomap::OcTreeKey& key) {
-    const int64_t cell = Index(key);
-    if (cell >= 0 && state_[static_cast<size_t>(cell)] == 0)
-      state_[static_cast<size_t>(cell)] = kFree;
-  };
-  const double max_range = options_.max_range;
-  const double carve = options_.carve_range;
-  for (const cloud::AnnotatedPoint& pt : cloud.points) {
-    const octomap::point3d p(pt.p_W.x(), pt.p_W.y(), pt.p_W.z());
-    const double distance = (p - origin).norm();
-    if (distance <= max_range) {
-      // A surface: free space up to it (or up to the carve range), the end voxel occupied.
-      if (distance <= carve) {
-        TraceRay(tree_, origin, p, mark_free);
-      } else {
-        TraceRay(tree_, origin, origin + (p - origin).normalized() * static_cast<float>(carve),
-                 mark_free);
-      }
-      octomap::OcTreeKey key;
-      if (tree_.coordToKeyChecked(p, key)) {
-        const int64_t cell = Index(key);
-        if (cell < 0) throw Error("", "points", "point outside the per-frame grid");
-        state_[static_cast<size_t>(cell)] = kOccupied;
-        Observe(cell, pt, cloud.has_topk);
-      }
-    } else if (options_.carve_far_points) {
-      // No surface within range: carve along the ray only (OctoMap's maxrange behaviour).
-      TraceRay(tree_, origin, origin + (p - origin).normalized() * static_cast<float>(carve),
-               mark_free);
+  // Free space: contiguous ranges of rays, one per thread, each into its own grid.
+  const size_t n = cloud.points.size();
+  end_cell_.resize(n);
+  const size_t parts = free_.size() + 1;
+  {
+    std::vector<std::jthread> workers;
+    for (size_t t = 1; t < parts; ++t) {
+      workers.emplace_back([&, t] {
+        TraceRange(cloud, origin, origin_key, n * t / parts, n * (t + 1) / parts,
+                   free_[t - 1].data());
+      });
     }
+    TraceRange(cloud, origin, origin_key, 0, n / parts, state_.data());
   }
-  // Endpoints marked after free cells of later rays must stay occupied: the marking above only
-  // downgrades untouched cells, so occupied wins regardless of ray order.
+  for (const auto& grid : free_) {
+    for (size_t c = 0; c < grid.size(); ++c) state_[c] |= grid[c];
+  }
+  // Surfaces in point order (the semantic aggregation is order-dependent); occupied wins.
+  for (size_t i = 0; i < n; ++i) {
+    const int64_t cell = end_cell_[i];
+    if (cell == -1) continue;
+    if (cell < 0) throw Error("", "points", "point outside the per-frame grid");
+    state_[static_cast<size_t>(cell)] = kOccupied;
+    Observe(cell, cloud.points[i], cloud.has_topk);
+  }
 
   octomap::OcTreeKey key;
   for (int x = 0; x < side_; ++x) {
@@ -175,9 +212,9 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
       for (int z = 0; z < side_; ++z) {
         const uint8_t state = state_[static_cast<size_t>(row + z)];
         if (state == 0) continue;
-        key[0] = static_cast<octomap::key_type>(base_[0] + x);
-        key[1] = static_cast<octomap::key_type>(base_[1] + y);
-        key[2] = static_cast<octomap::key_type>(base_[2] + z);
+        key[0] = static_cast<octomap::key_type>(grid_.base[0] + x);
+        key[1] = static_cast<octomap::key_type>(grid_.base[1] + y);
+        key[2] = static_cast<octomap::key_type>(grid_.base[2] + z);
         if (state == kFree) {
           tree_.updateNode(key, false);
           continue;

@@ -8,6 +8,7 @@
 #include <octomap/OcTreeKey.h>
 
 #include "pipeline/cloud/cloud.h"
+#include "pipeline/map/ray.h"
 #include "pipeline/map/semantic_octree.h"
 
 namespace semexp::map {
@@ -30,6 +31,7 @@ struct IntegratorOptions {
   float max_penalty = 0.9F;   // max fusion: confidence factor when classes disagree
   int num_classes = 150;      // label set size (Bayesian fusion's unlisted mass)
   float bayes_floor = 1e-3F;  // Bayesian fusion: smallest per-class factor
+  int threads = 2;            // ray-tracing threads per frame; the map is identical for any count
 
   void Check() const;  // throws UsageError naming the option
 };
@@ -53,10 +55,12 @@ struct VoxelUpdate {
 
 // Integrates annotated clouds into a SemanticOcTree, one frame at a time. Per frame: every ray is
 // traced (exactly OctoMap's DDA) into a dense grid around the sensor, so free and occupied voxel
-// sets are built without hashing; occupied wins over free; the tree is then updated once per
-// voxel in key order. Points of the frame that fall in one voxel make one semantic observation:
-// the class with the largest summed confidence and the mean confidence of its points (Bayes:
-// the mean of their top-k distributions).
+// sets are built without hashing; the rays are split into `threads` contiguous ranges, each
+// marking its own grid (no shared cache lines), and the grids are OR-ed, so the free set does not
+// depend on the split; endpoints are then marked in point order (occupied wins over free) and the
+// tree is updated once per voxel in key order. Points of the frame that fall in one voxel make one
+// semantic observation: the class with the largest summed confidence and the mean confidence of its
+// points (Bayes: the mean of their top-k distributions).
 class Integrator {
  public:
   Integrator(SemanticOcTree& tree, const IntegratorOptions& options);
@@ -77,17 +81,22 @@ class Integrator {
 
   void ResetGrid(const octomap::OcTreeKey& centre);
   // Grid index of a key, or -1 when outside the grid.
-  int64_t Index(const octomap::OcTreeKey& key) const;
+  int64_t Index(const octomap::OcTreeKey& key) const { return grid_.Cell(key); }
+  // Traces points [begin, end) of `cloud` into `free` (1 = free); end cells go to end_cell_.
+  void TraceRange(const cloud::AnnotatedCloud& cloud, const octomap::point3d& origin,
+                  const octomap::OcTreeKey& origin_key, size_t begin, size_t end, uint8_t* free);
   void Observe(int64_t cell, const cloud::AnnotatedPoint& p, bool has_topk);
   void FuseVoxel(SemanticOcTreeNode& node, const Accumulator& acc, VoxelUpdate& update);
 
   SemanticOcTree& tree_;
   IntegratorOptions options_;
-  int half_ = 0;                // grid half-size in voxels
-  int side_ = 0;                // 2 * half + 1
-  octomap::OcTreeKey base_;     // key of grid cell (0, 0, 0)
-  std::vector<uint8_t> state_;  // per cell: 0 untouched, 1 free, 2 occupied
-  std::vector<int32_t> slot_;   // per cell: accumulator index or -1
+  int half_ = 0;                            // grid half-size in voxels
+  int side_ = 0;                            // 2 * half + 1
+  KeyGrid grid_;                            // the cube of cells around this frame's sensor
+  std::vector<uint8_t> state_;              // per cell: 0 untouched, 1 free, 2 occupied
+  std::vector<std::vector<uint8_t>> free_;  // per extra thread: its free marks
+  std::vector<int64_t> end_cell_;  // per point: its surface cell, -1 none, -2 outside the grid
+  std::vector<int32_t> slot_;      // per cell: accumulator index or -1
   std::vector<Accumulator> accumulators_;
   std::vector<int64_t> touched_;  // cells whose slot_ is set
 };

@@ -54,6 +54,13 @@ double Median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// CPU time of the whole process (all threads), robust to other load on the machine.
+double CpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double Sum(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -186,27 +193,55 @@ json BenchFusion(const Inputs& in, json& memory_out) {
     points += c.points.size();
   }
 
-  std::vector<double> ours_t, stock_t;
+  // Ours single-threaded first (the same map, for the CPU-time ratio), then with the default
+  // threads (the headline number and the map compared with stock's).
+  std::vector<double> ours1_t, ours_t, stock_t;
+  double ours1_cpu = 0;
+  std::string ours1_bytes;
+  {
+    map::IntegratorOptions one = options;
+    one.threads = 1;
+    map::SemanticOcTree tree(one.resolution);
+    map::Integrator integrator(tree, one);
+    const double c0 = CpuSeconds();
+    for (const auto& c : in.clouds) {
+      const auto t0 = Clock::now();
+      integrator.Integrate(c, nullptr);
+      ours1_t.push_back(Seconds(t0, Clock::now()));
+    }
+    ours1_cpu = CpuSeconds() - c0;
+    std::ostringstream bytes;
+    tree.write(bytes);
+    ours1_bytes = bytes.str();
+  }
   const size_t heap0 = HeapInUse();
   auto ours = std::make_unique<map::SemanticOcTree>(options.resolution);
+  double ours_cpu = 0;
   {
     map::Integrator integrator(*ours, options);
+    const double c0 = CpuSeconds();
     for (const auto& c : in.clouds) {
       const auto t0 = Clock::now();
       integrator.Integrate(c, nullptr);
       ours_t.push_back(Seconds(t0, Clock::now()));
     }
+    ours_cpu = CpuSeconds() - c0;
   }  // the integrator's per-frame grid is scratch, not map memory
   const size_t heap_ours = HeapInUse() - heap0;
+  std::ostringstream ours_bytes;
+  ours->write(ours_bytes);
+  const bool threads_identical = ours_bytes.str() == ours1_bytes;
 
   const size_t heap1 = HeapInUse();
   auto stock = std::make_unique<octomap::OcTree>(options.resolution);
   Configure(*stock, options);
+  const double c1 = CpuSeconds();
   for (size_t i = 0; i < scans.size(); ++i) {
     const auto t0 = Clock::now();
     stock->insertPointCloud(scans[i], Origin(in.clouds[i]), options.max_range);
     stock_t.push_back(Seconds(t0, Clock::now()));
   }
+  const double stock_cpu = CpuSeconds() - c1;
   const size_t heap_stock = HeapInUse() - heap1;
 
   const size_t bad = Mismatches(*ours, *stock) + Mismatches(*stock, *ours);
@@ -224,6 +259,14 @@ json BenchFusion(const Inputs& in, json& memory_out) {
   f["stock_median_ms_per_frame"] = 1e3 * stock_med;
   f["ours_total_s"] = Sum(ours_t);
   f["stock_total_s"] = Sum(stock_t);
+  f["threads"] = options.threads;
+  f["ours_1thread_median_ms_per_frame"] = 1e3 * Median(ours1_t);
+  f["speedup_1thread"] = stock_med / Median(ours1_t);
+  f["ours_cpu_s"] = ours_cpu;
+  f["ours_1thread_cpu_s"] = ours1_cpu;
+  f["stock_cpu_s"] = stock_cpu;
+  f["cpu_ratio_1thread"] = stock_cpu / ours1_cpu;
+  f["threads_identical"] = threads_identical;
   f["ours_points_per_s"] = static_cast<double>(points) / Sum(ours_t);
   f["stock_points_per_s"] = static_cast<double>(points) / Sum(stock_t);
   f["speedup"] = Metric(speedup, "x (median frame time, stock / semexp)", ">= 5", speedup >= 5);
@@ -657,7 +700,9 @@ int Main(int argc, char** argv) {
 
   json memory;
   json fusion = BenchFusion(in, memory);
-  std::cerr << "bench: fusion " << fusion["speedup"]["value"] << "x\n";
+  std::cerr << "bench: fusion " << fusion["speedup"]["value"] << "x (1 thread "
+            << fusion["speedup_1thread"] << "x, CPU time 1 thread " << fusion["cpu_ratio_1thread"]
+            << "x)\n";
   if (fusion_only) return 0;
   const json traversal = BenchTraversal(in);
   const json scaling = BenchScaling(in, scaling_n);

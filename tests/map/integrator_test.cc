@@ -5,6 +5,9 @@
 #include <octomap/OcTree.h>
 
 #include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace semexp::map {
 namespace {
@@ -77,6 +80,88 @@ TEST(Integrator, OccupancyIdenticalToStockInsertPointCloud) {
     StockInsert(stock, c, options.max_range);
   }
   ExpectSameOccupancy(ours, stock);
+}
+
+// Rays with ends on voxel faces and corners, along axes and diagonals, and at random: the
+// integrator's grid traversal must visit TraceRay's keys in TraceRay's order.
+TEST(TraceRayInGrid, VisitsTraceRaysKeysInOrder) {
+  SemanticOcTree tree(0.15);
+  const octomap::point3d origin(0.3F, -0.45F, 1.05F);  // on voxel faces in x and z
+  octomap::OcTreeKey origin_key;
+  ASSERT_TRUE(tree.coordToKeyChecked(origin, origin_key));
+  KeyGrid grid;
+  grid.side = 2 * 40 + 1;
+  grid.stride[1] = grid.side;
+  grid.stride[0] = static_cast<int64_t>(grid.side) * grid.side;
+  for (unsigned a = 0; a < 3; ++a) grid.base[a] = origin_key[a] - 40;
+  std::vector<octomap::point3d> ends;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        // Axis-aligned, face and space diagonals, to voxel corners and to voxel centres.
+        ends.push_back(origin + octomap::point3d(dx * 4.5F, dy * 4.5F, dz * 4.5F));
+        ends.push_back(origin + octomap::point3d(dx * 3.075F, dy * 2.0F, dz * 0.15F));
+      }
+    }
+  }
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-4.0F, 4.0F);
+  for (int i = 0; i < 20000; ++i) ends.push_back(origin + octomap::point3d(u(rng), u(rng), u(rng)));
+  size_t steps = 0;
+  for (const octomap::point3d& end : ends) {
+    std::vector<int64_t> expected;
+    ASSERT_TRUE(TraceRay(tree, origin, end,
+                         [&](const octomap::OcTreeKey& k) { expected.push_back(grid.Cell(k)); }));
+    std::vector<int64_t> got;
+    octomap::OcTreeKey key_end;
+    ASSERT_EQ(TraceRayInGrid(tree, grid, origin, origin_key, end, key_end,
+                             [&](int64_t cell) { got.push_back(cell); }),
+              GridRay::kTraced);
+    ASSERT_EQ(got, expected) << "to " << end;
+    steps += got.size();
+  }
+  EXPECT_GT(steps, 20000U * 10);
+  // An end beyond the grid's last two cells is refused, not traced.
+  octomap::OcTreeKey key_end;
+  EXPECT_EQ(TraceRayInGrid(tree, grid, origin, origin_key, origin + octomap::point3d(5.85F, 0, 0),
+                           key_end, [](int64_t) {}),
+            GridRay::kOutsideGrid);
+}
+
+// The same frames fused with 1, 2 and 3 ray-tracing threads give identical trees and updates.
+TEST(Integrator, ThreadCountDoesNotChangeTheMap) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-5.5F, 5.5F);
+  std::vector<cloud::AnnotatedCloud> frames;
+  for (int frame = 0; frame < 4; ++frame) {
+    std::vector<cloud::AnnotatedPoint> pts;
+    for (int i = 0; i < 3000; ++i) {
+      pts.push_back(Point(u(rng), u(rng), 0.5F * u(rng), 1 + i % 4, 0.3F + 0.1F * (i % 6)));
+    }
+    frames.push_back(Cloud(Eigen::Vector3d(0.2 * frame, -0.1 * frame, 1.0), pts));
+  }
+  std::vector<std::vector<VoxelUpdate>> updates(3);
+  std::vector<std::string> serialised(3);
+  for (int threads = 1; threads <= 3; ++threads) {
+    IntegratorOptions options;
+    options.threads = threads;
+    SemanticOcTree tree(options.resolution);
+    Integrator integrator(tree, options);
+    for (const auto& c : frames) integrator.Integrate(c, &updates[threads - 1]);
+    std::ostringstream out;
+    tree.write(out);
+    serialised[threads - 1] = out.str();
+  }
+  ASSERT_GT(updates[0].size(), 1000U);
+  for (int t = 1; t < 3; ++t) {
+    EXPECT_EQ(serialised[t], serialised[0]) << t + 1 << " threads";
+    ASSERT_EQ(updates[t].size(), updates[0].size());
+    for (size_t i = 0; i < updates[0].size(); ++i) {
+      EXPECT_EQ(updates[t][i].key, updates[0][i].key);
+      EXPECT_EQ(updates[t][i].fused_label, updates[0][i].fused_label);
+      EXPECT_EQ(updates[t][i].fused_confidence, updates[0][i].fused_confidence);
+    }
+  }
 }
 
 TEST(Integrator, OneRayFreeCellsAndEndpoint) {
