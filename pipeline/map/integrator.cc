@@ -12,6 +12,10 @@ namespace {
 
 constexpr uint8_t kFree = 1;
 constexpr uint8_t kOccupied = 2;
+// What a point is (RayScratch::surface).
+constexpr uint8_t kNoSurface = 0;      // beyond max_range
+constexpr uint8_t kSurfaceAtEnd = 1;   // a surface, its ray ends at it
+constexpr uint8_t kSurfaceBeyond = 2;  // a surface beyond the carve range, its ray truncated
 
 }  // namespace
 
@@ -81,6 +85,7 @@ Integrator::Integrator(SemanticOcTree& tree, const IntegratorOptions& options)
   slot_.assign(cells, -1);
   free_.resize(static_cast<size_t>(std::max(0, options.threads - 1)));
   for (auto& grid : free_) grid.assign(cells, 0);
+  scratch_.resize(free_.size() + 1);
 }
 
 void Integrator::ResetGrid(const octomap::OcTreeKey& centre) {
@@ -125,47 +130,60 @@ void Integrator::Observe(int64_t cell, const cloud::AnnotatedPoint& p, bool has_
 
 void Integrator::TraceRange(const cloud::AnnotatedCloud& cloud, const octomap::point3d& origin,
                             const octomap::OcTreeKey& origin_key, size_t begin, size_t end,
-                            uint8_t* free) {
+                            uint8_t* free, RayScratch& scratch) {
   const double max_range = options_.max_range;
   const double carve = options_.carve_range;
-  auto mark = [free](int64_t cell) { free[cell] = kFree; };
-  // Rays whose ends lie at the grid's edge (never at 0.15 m / 5 m; kept for safety) go through
-  // TraceRay with a checked index.
-  auto mark_key = [this, free](const octomap::OcTreeKey& key) {
-    const int64_t cell = Index(key);
-    if (cell >= 0) free[cell] = kFree;
-  };
-  // Traces to `to`; true when `to` lies in the tree, its key in `key_to`.
-  octomap::OcTreeKey key_to;
-  auto trace = [&](const octomap::point3d& to) {
-    const GridRay result = TraceRayInGrid(tree_, grid_, origin, origin_key, to, key_to, mark);
-    if (result == GridRay::kOutsideGrid) TraceRay(tree_, origin, to, mark_key);
-    return result != GridRay::kOutsideTree;
-  };
+  const auto carve_f = static_cast<float>(carve);
+  // Where each ray ends: at a surface within the carve range, else truncated to it (points
+  // beyond max_range only when they carve).
+  scratch.ends.clear();
+  scratch.surface.clear();
   for (size_t i = begin; i < end; ++i) {
     const cloud::AnnotatedPoint& pt = cloud.points[i];
     const octomap::point3d p(pt.p_W.x(), pt.p_W.y(), pt.p_W.z());
     const double distance = (p - origin).norm();
+    const bool surface = distance <= max_range;
+    const bool at_end = surface && distance <= carve;
+    scratch.surface.push_back(at_end ? kSurfaceAtEnd : (surface ? kSurfaceBeyond : kNoSurface));
+    if (at_end) {
+      scratch.ends.push_back(p);
+    } else if (surface || options_.carve_far_points) {
+      // No surface within the carve range: carve along the ray only (OctoMap's maxrange).
+      scratch.ends.push_back(origin + (p - origin).normalized() * carve_f);
+    } else {
+      scratch.ends.push_back(origin);  // the authors' code ignores far points: nothing to trace
+    }
+  }
+  const size_t n = scratch.ends.size();
+  scratch.results.resize(n);
+  scratch.keys.resize(n);
+  TraceRaysInGrid(tree_, grid_, origin, origin_key, scratch.ends.data(), n, scratch.results.data(),
+                  scratch.keys.data(), [free](int64_t cell) { free[cell] = kFree; });
+
+  for (size_t r = 0; r < n; ++r) {
+    // Rays whose ends lie at the grid's edge (never at 0.15 m / 5 m; kept for safety) go through
+    // TraceRay with a checked index.
+    if (scratch.results[r] == GridRay::kOutsideGrid) {
+      TraceRay(tree_, origin, scratch.ends[r], [this, free](const octomap::OcTreeKey& key) {
+        const int64_t cell = Index(key);
+        if (cell >= 0) free[cell] = kFree;
+      });
+    }
     int64_t end_cell = -1;
-    if (distance <= max_range) {
-      // A surface: free space up to it (or up to the carve range), the end voxel occupied.
-      // The ray to the surface itself already found the surface's key.
-      bool inside = false;
-      if (distance <= carve) {
-        inside = trace(p);
-      } else {
-        trace(origin + (p - origin).normalized() * static_cast<float>(carve));
-        inside = tree_.coordToKeyChecked(p, key_to);
+    if (scratch.surface[r] != kNoSurface) {
+      // A ray to the surface itself already found the surface's key.
+      octomap::OcTreeKey key = scratch.keys[r];
+      bool inside = scratch.results[r] != GridRay::kOutsideTree;
+      if (scratch.surface[r] == kSurfaceBeyond) {
+        const Eigen::Vector3f& p_W = cloud.points[begin + r].p_W;
+        inside = tree_.coordToKeyChecked(octomap::point3d(p_W.x(), p_W.y(), p_W.z()), key);
       }
       if (inside) {
-        end_cell = Index(key_to);
+        end_cell = Index(key);
         if (end_cell < 0) end_cell = -2;
       }
-    } else if (options_.carve_far_points) {
-      // No surface within range: carve along the ray only (OctoMap's maxrange behaviour).
-      trace(origin + (p - origin).normalized() * static_cast<float>(carve));
     }
-    end_cell_[i] = end_cell;
+    end_cell_[begin + r] = end_cell;
   }
 }
 
@@ -188,10 +206,10 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
     for (size_t t = 1; t < parts; ++t) {
       workers.emplace_back([&, t] {
         TraceRange(cloud, origin, origin_key, n * t / parts, n * (t + 1) / parts,
-                   free_[t - 1].data());
+                   free_[t - 1].data(), scratch_[t]);
       });
     }
-    TraceRange(cloud, origin, origin_key, 0, n / parts, state_.data());
+    TraceRange(cloud, origin, origin_key, 0, n / parts, state_.data(), scratch_[0]);
   }
   for (const auto& grid : free_) {
     for (size_t c = 0; c < grid.size(); ++c) state_[c] |= grid[c];

@@ -8,7 +8,7 @@
 #include <octomap/OcTreeKey.h>
 
 #include "pipeline/cloud/cloud.h"
-#include "pipeline/map/ray.h"
+#include "pipeline/map/grid_ray.h"
 #include "pipeline/map/semantic_octree.h"
 
 namespace semexp::map {
@@ -82,9 +82,17 @@ class Integrator {
   void ResetGrid(const octomap::OcTreeKey& centre);
   // Grid index of a key, or -1 when outside the grid.
   int64_t Index(const octomap::OcTreeKey& key) const { return grid_.Cell(key); }
+  // Per tracing thread: the ray ends of its points and what tracing found.
+  struct RayScratch {
+    std::vector<octomap::point3d> ends;
+    std::vector<GridRay> results;
+    std::vector<octomap::OcTreeKey> keys;
+    std::vector<uint8_t> surface;  // what each point is (integrator.cc: kNoSurface ...)
+  };
   // Traces points [begin, end) of `cloud` into `free` (1 = free); end cells go to end_cell_.
   void TraceRange(const cloud::AnnotatedCloud& cloud, const octomap::point3d& origin,
-                  const octomap::OcTreeKey& origin_key, size_t begin, size_t end, uint8_t* free);
+                  const octomap::OcTreeKey& origin_key, size_t begin, size_t end, uint8_t* free,
+                  RayScratch& scratch);
   void Observe(int64_t cell, const cloud::AnnotatedPoint& p, bool has_topk);
   void FuseVoxel(SemanticOcTreeNode& node, const Accumulator& acc, VoxelUpdate& update);
 
@@ -95,6 +103,7 @@ class Integrator {
   KeyGrid grid_;                            // the cube of cells around this frame's sensor
   std::vector<uint8_t> state_;              // per cell: 0 untouched, 1 free, 2 occupied
   std::vector<std::vector<uint8_t>> free_;  // per extra thread: its free marks
+  std::vector<RayScratch> scratch_;         // per thread
   std::vector<int64_t> end_cell_;  // per point: its surface cell, -1 none, -2 outside the grid
   std::vector<int32_t> slot_;      // per cell: accumulator index or -1
   std::vector<Accumulator> accumulators_;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <random>
 #include <sstream>
 #include <string>
@@ -126,6 +127,51 @@ TEST(TraceRayInGrid, VisitsTraceRaysKeysInOrder) {
   EXPECT_EQ(TraceRayInGrid(tree, grid, origin, origin_key, origin + octomap::point3d(5.85F, 0, 0),
                            key_end, [](int64_t) {}),
             GridRay::kOutsideGrid);
+}
+
+// Rays two at a time (SSE2 lanes, refilled as rays end at different lengths): every ray's cells,
+// results and end keys as TraceRay's, including rays with nothing to step and outside the tree.
+TEST(TraceRaysInGrid, VisitsEveryRaysCells) {
+  SemanticOcTree tree(0.15);
+  const octomap::point3d origin(-1.2F, 0.75F, 0.9F);
+  octomap::OcTreeKey origin_key;
+  ASSERT_TRUE(tree.coordToKeyChecked(origin, origin_key));
+  KeyGrid grid;
+  grid.side = 2 * 40 + 1;
+  grid.stride[1] = grid.side;
+  grid.stride[0] = static_cast<int64_t>(grid.side) * grid.side;
+  for (unsigned a = 0; a < 3; ++a) grid.base[a] = origin_key[a] - 40;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
+  std::uniform_real_distribution<float> len(0.0F, 5.0F);
+  std::vector<octomap::point3d> ends;
+  for (int i = 0; i < 5001; ++i) {
+    const octomap::point3d dir = octomap::point3d(u(rng), u(rng), u(rng)).normalized();
+    ends.push_back(origin + dir * (i % 7 == 0 ? 0.01F : len(rng)));  // some in the origin voxel
+  }
+  ends.push_back(origin + octomap::point3d(0, 0, 3.0F));  // axis-aligned
+  ends.push_back(octomap::point3d(1e7F, 0, 0));           // outside the tree
+  std::vector<int64_t> expected;
+  for (const auto& end : ends) {
+    TraceRay(tree, origin, end,
+             [&](const octomap::OcTreeKey& k) { expected.push_back(grid.Cell(k)); });
+  }
+  std::vector<GridRay> results(ends.size());
+  std::vector<octomap::OcTreeKey> keys(ends.size());
+  std::vector<int64_t> got;
+  TraceRaysInGrid(tree, grid, origin, origin_key, ends.data(), ends.size(), results.data(),
+                  keys.data(), [&](int64_t cell) { got.push_back(cell); });
+  ASSERT_GT(expected.size(), 5000U * 10);
+  std::sort(expected.begin(), expected.end());
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, expected);
+  for (size_t i = 0; i + 1 < ends.size(); ++i) {
+    ASSERT_EQ(results[i], GridRay::kTraced) << i;
+    octomap::OcTreeKey key;
+    ASSERT_TRUE(tree.coordToKeyChecked(ends[i], key));
+    EXPECT_EQ(keys[i], key) << i;
+  }
+  EXPECT_EQ(results.back(), GridRay::kOutsideTree);
 }
 
 // The same frames fused with 1, 2 and 3 ray-tracing threads give identical trees and updates.
