@@ -60,6 +60,8 @@ void AddFuseOptions(CLI::App& cli, FuseOptions& opts) {
                  "Rays of points beyond max-range carve free space (true|false)");
   cli.add_option("--max-penalty", o.max_penalty, "Max fusion: confidence factor on disagreement");
   cli.add_option("--bayes-floor", o.bayes_floor, "Bayes fusion: smallest per-class factor");
+  cli.add_option("--threads", o.threads,
+                 "Ray-tracing threads per frame (1-16; the map is identical for any count)");
   cli.add_option("--snapshot-every", opts.snapshot_every,
                  "Snapshot every N iterations (and after the last)");
   cli.add_option("--history", opts.history, "Record voxel updates in run.db (true|false)");
