@@ -1,5 +1,7 @@
 #include "pipeline/app/stage.h"
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <iostream>
 
@@ -19,6 +21,11 @@ Stage::Stage(std::string name, std::string description, WorkDir dir)
     : name_(std::move(name)),
       dir_(std::move(dir)),
       app_(std::move(description), "semexp-" + name_) {
+  // Stages allocate and free frame-sized buffers (7 MB of points, images) every frame. glibc
+  // would map each from the kernel afresh and hand it back on free, page-faulting and zeroing it
+  // every frame (16 % of semexp-segment's CPU); keep them on the heap instead.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // --help shows every option with its default (DESIGN §3).
   app_.option_defaults()->always_capture_default();
   app_.config_formatter(MakeYamlConfig());
