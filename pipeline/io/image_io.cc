@@ -79,7 +79,7 @@ Image<T> FromMat(cv::Mat mat) {
 
 void WriteMat(const fs::path& path, const cv::Mat& mat) {
   // Fixed compression level: identical pixels give identical files.
-  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 3};
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 1};
   bool ok = false;
   try {
     ok = cv::imwrite(path.string(), mat, params);
