@@ -14,13 +14,26 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SEMEXP_WERROR "Treat warnings in our own code as errors (CI)" OFF)
 option(SEMEXP_BUILD_TESTS "Build the test suite" ON)
+option(SEMEXP_FUZZ "Build only the libFuzzer harnesses of tests/fuzz (clang; make fuzz)" OFF)
 
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
+if(SEMEXP_FUZZ)
+  # Everything the harnesses link is instrumented: coverage for libFuzzer, ASan and UBSan with
+  # every UB report fatal (a finding, not a log line).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(pipeline)
-add_subdirectory(stages)
-if(SEMEXP_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
+if(SEMEXP_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  add_subdirectory(stages)
+  if(SEMEXP_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
 endif()

@@ -11,7 +11,8 @@ DEPS := build-essential cmake pkg-config \
         liboctomap-dev octomap-tools libpcl-dev pcl-tools libosmesa6-dev \
         libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
         libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-onnx \
-        liblzf-dev liblz4-dev libzstd-dev zlib1g-dev chromium fontconfig fonts-dejavu-core
+        liblzf-dev liblz4-dev libzstd-dev zlib1g-dev chromium fontconfig fonts-dejavu-core \
+        clang libclang-rt-14-dev
 
 .PHONY: all deps configure build test paper compat demo clean format tidy bench
 
@@ -84,6 +85,25 @@ BENCH_ITERATIONS ?= 120
 bench: configure
 	cmake --build $(BUILD) -j $(JOBS) --target bench
 	tests/bench/run.sh $(BUILD) $(BENCH_ITERATIONS)
+
+# Issue 9: libFuzzer harnesses (tests/fuzz/, README "Fuzzing"), clang + ASan/UBSan in their own
+# build dir. `make fuzz` runs each harness FUZZ_SECONDS (FUZZ_FORMATS: a subset), two at a time;
+# `make fuzz-smoke` is CI's short run. Findings land in FUZZ_BUILD/fuzz-work/findings/ and fail it.
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 600
+FUZZ_SMOKE_SECONDS ?= 20
+FUZZ_FORMATS ?=
+.PHONY: fuzz fuzz-smoke fuzz-build
+fuzz-build: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DSEMEXP_FUZZ=ON -DSEMEXP_WERROR=$(if $(filter 1,$(WERROR)),ON,OFF)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
+
+fuzz: fuzz-build
+	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_FORMATS)
+
+fuzz-smoke: fuzz-build
+	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SMOKE_SECONDS) $(FUZZ_FORMATS)
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')
