@@ -42,6 +42,9 @@ struct Header {
 constexpr size_t kMaxRecord = size_t{1} << 16;
 static_assert(kMaxRecord <= pcd::kBlock);
 
+// The most bytes one byte of LZF data can decompress to.
+constexpr uint64_t kLzfMaxRatio = 88;
+
 // A field located in the point record.
 struct Located {
   size_t offset = 0;
@@ -319,6 +322,12 @@ void ReadColumns(pcd::BlockReader& reader, const Layout& l, uint64_t n, size_t a
   Require(uncompressed % l.stride == 0 && uncompressed / l.stride == n, file, "DATA",
           "uncompressed size is " + std::to_string(uncompressed) + " bytes, expected " +
               std::to_string(n) + " points of " + std::to_string(l.stride) + " bytes");
+  // An LZF token yields at most 88 bytes per byte (a 3-byte back reference of 264): a size beyond
+  // that is no LZF stream, and must not be allocated (tests/fuzz: 10 bytes asked for 2.4 GB).
+  Require(uint64_t{uncompressed} <= uint64_t{compressed} * kLzfMaxRatio, file, "DATA",
+          "uncompressed size " + std::to_string(uncompressed) + " cannot come from " +
+              std::to_string(compressed) + " bytes of LZF (at most " +
+              std::to_string(kLzfMaxRatio) + "x as many)");
   if (n == 0) {  // lzf_decompress would read a byte even of empty input
     cloud.points.clear();
     return;
@@ -359,8 +368,11 @@ void ReadCloud(const fs::path& path, AnnotatedCloud& cloud) {
   reader.Consume(h.data_begin);
   const FieldTable table(h, file);
   Require(h.width && h.height && h.points, file, "header", "needs WIDTH, HEIGHT and POINTS");
-  Require(*h.points == *h.width * *h.height, file, "POINTS",
-          "expected WIDTH × HEIGHT = " + std::to_string(*h.width * *h.height) + ", got " +
+  uint64_t width_height = 0;
+  Require(!__builtin_mul_overflow(*h.width, *h.height, &width_height), file, "WIDTH",
+          "WIDTH × HEIGHT overflows 64 bits");
+  Require(*h.points == width_height, file, "POINTS",
+          "expected WIDTH × HEIGHT = " + std::to_string(width_height) + ", got " +
               std::to_string(*h.points));
   // Ray casting starts at the viewpoint: a cloud without one cannot be fused.
   Require(h.viewpoint.has_value(), file, "VIEWPOINT", "missing (the sensor origin is required)");

@@ -332,6 +332,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadPcd{"points_mismatch", "POINTS 4", "POINTS 5",
                "POINTS: expected WIDTH × HEIGHT = 4, got 5"},
         BadPcd{"unknown_key", "HEIGHT 1", "DEPTH 1", "header line 8: unknown key 'DEPTH'"},
+        // 2^32 × 2^32 wrapped to 0 points: a header of no cloud read as an empty one.
+        BadPcd{"width_height_overflow", "WIDTH 4\nHEIGHT 1", "WIDTH 4294967296\nHEIGHT 4294967296",
+               "WIDTH: WIDTH × HEIGHT overflows 64 bits"},
         BadPcd{"truncated", "<truncate>", "",
                "DATA: truncated: 4 points of 40 bytes need more than the 150 after the header"},
         BadPcd{"nan_point", "<nan x of point 1>", "", "point 1 x y z: not finite"},
@@ -445,12 +448,26 @@ INSTANTIATE_TEST_SUITE_P(
                         return f.Bytes();
                       },
                       "DATA", "uncompressed size is 160 bytes, expected 2 points of 40 bytes"},
+        // tests/fuzz: 2 bytes of LZF claiming 2.4 GB of points allocated the 2.4 GB first.
+        BadCompressed{"uncompressed_size_beyond_lzf_ratio",
+                      [](CompressedFile& f) {
+                        const size_t at = f.header.find("WIDTH 4\nHEIGHT 1");
+                        f.header.replace(at, 7, "WIDTH 60000000");
+                        f.header.replace(f.header.find("POINTS 4"), 8, "POINTS 60000000");
+                        f.uncompressed = 2400000000U;
+                        f.lzf = std::string(2, '\0');
+                        f.compressed = 2;
+                        return f.Bytes();
+                      },
+                      "DATA",
+                      "uncompressed size 2400000000 cannot come from 2 bytes of LZF (at most 88x "
+                      "as many)"},
         BadCompressed{"zero_compressed_size",
                       [](CompressedFile& f) {
                         f.compressed = 0;
                         return f.Bytes();
                       },
-                      "DATA", "LZF data is corrupt (lzf_decompress failed)"},
+                      "DATA", "uncompressed size 160 cannot come from 0 bytes of LZF"},
         BadCompressed{"reference_before_the_start",
                       [](CompressedFile& f) {
                         f.lzf[0] = '\x20';  // a back reference as the first token
