@@ -1,8 +1,8 @@
 #include "pipeline/map/map_io.h"
 
+#include <fcntl.h>
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,8 +10,8 @@
 #include <bitset>
 #include <fstream>
 #include <iostream>
-#include <streambuf>
 #include <sstream>
+#include <streambuf>
 
 #include "pipeline/core/error.h"
 
@@ -96,16 +96,19 @@ std::unique_ptr<SemanticOcTree> ReadSemanticTree(const fs::path& path) {
   if (!in) throw Error(path.string(), "", "cannot open map (run semexp-fuse first)");
   std::unique_ptr<octomap::AbstractOcTree> tree;
   const QuietOctomap quiet;
-  try {
-    tree.reset(octomap::AbstractOcTree::read(in));
-  } catch (const Error& e) {
-    throw Error(path.string(), "data", "truncated or corrupt tree data");
-  }
+  tree.reset(octomap::AbstractOcTree::read(in));
   if (!tree) throw Error(path.string(), "header", "not a readable OctoMap .ot file");
   auto* semantic = dynamic_cast<SemanticOcTree*>(tree.get());
   if (semantic == nullptr) {
     throw Error(path.string(), "id",
                 "expected tree type SemanticOcTree, got " + tree->getTreeType());
+  }
+  // readData leaves the stream failed on truncated data or a node below depth 16.
+  if (!in) throw Error(path.string(), "data", "truncated or corrupt tree data");
+  // fuse's --resolution range: outside it OctoMap's coordinate → key casts overflow (UB).
+  const double res = tree->getResolution();
+  if (!(res >= 0.001 && res <= 10)) {
+    throw Error(path.string(), "res", "expected 0.001..10 m, got " + std::to_string(res));
   }
   tree.release();
   return std::unique_ptr<SemanticOcTree>(semantic);

@@ -4,8 +4,6 @@
 #include <istream>
 #include <ostream>
 
-#include "pipeline/core/error.h"
-
 namespace semexp::map {
 namespace {
 
@@ -62,8 +60,9 @@ std::istream& SemanticOcTree::readData(std::istream& s) {
   clear();
   topk_pool_.clear();
   root = new SemanticOcTreeNode();
-  ReadRecursive(root, s);
-  if (!s) throw Error("", "SemanticOcTree", "truncated or corrupt tree data");
+  // Corrupt data leaves `s` failed instead of throwing: AbstractOcTree::read, which calls this,
+  // would leak the tree it created (tests/fuzz); ReadSemanticTree checks the stream.
+  ReadRecursive(root, 0, s);
   tree_size = calcNumNodes();
   return s;
 }
@@ -89,7 +88,7 @@ void SemanticOcTree::WriteRecursive(const SemanticOcTreeNode* node, std::ostream
   }
 }
 
-void SemanticOcTree::ReadRecursive(SemanticOcTreeNode* node, std::istream& s) {
+void SemanticOcTree::ReadRecursive(SemanticOcTreeNode* node, unsigned depth, std::istream& s) {
   float value = 0;
   Get(s, value);
   node->setValue(value);
@@ -108,9 +107,13 @@ void SemanticOcTree::ReadRecursive(SemanticOcTreeNode* node, std::istream& s) {
   s.read(&bits, 1);
   if (!s) return;
   const std::bitset<8> children(static_cast<unsigned long>(static_cast<unsigned char>(bits)));
+  if (children.any() && depth >= tree_depth) {  // no key addresses a node below the leaves
+    s.setstate(std::ios::failbit);
+    return;
+  }
   for (unsigned i = 0; i < 8; ++i) {
     if (!children[i]) continue;
-    ReadRecursive(createNodeChild(node, i), s);
+    ReadRecursive(createNodeChild(node, i), depth + 1, s);
     if (!s) return;
   }
 }

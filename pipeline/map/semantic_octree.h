@@ -77,7 +77,7 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
 
  private:
   void WriteRecursive(const SemanticOcTreeNode* node, std::ostream& s) const;
-  void ReadRecursive(SemanticOcTreeNode* node, std::istream& s);
+  void ReadRecursive(SemanticOcTreeNode* node, unsigned depth, std::istream& s);
 
   std::vector<TopK> topk_pool_;
 };

@@ -1,5 +1,5 @@
 // map.ot (schemas/map.md): map::ReadSemanticTree through OctoMap's AbstractOcTree::read, then
-// a walk over the leaves as every consumer (metrics, render, audit) does.
+// a walk over the leaves and a point query as the consumers (metrics, render, audit) do.
 #include "pipeline/map/map_io.h"
 #include "tests/fuzz/fuzz_input.h"
 
@@ -11,6 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
       sum += it.getCoordinate().x() + it->getValue() + it->confidence;
     }
+    // A point query, as metrics and audit make (coordinates → keys through the resolution).
+    if (const auto* node = tree->search(0.1, -0.2, 0.3)) sum += node->getValue();
     (void)sum;
   });
   return 0;

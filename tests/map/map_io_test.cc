@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "pipeline/core/error.h"
@@ -114,6 +115,53 @@ TEST(MapIo, BadFilesNameTheProblem) {
   testing::WriteText(dir / "cut.ot", bytes.substr(0, bytes.size() - 40));
   EXPECT_THROW(ReadSemanticTree(dir / "cut.ot"), Error);
   EXPECT_THROW(ReadSemanticTree(dir / "missing.ot"), Error);
+}
+
+// The header of map.ot up to "data\n" with `res`, then `nodes` (tests/fuzz regressions).
+std::string OtBytes(const std::string& res, const std::string& nodes, int size) {
+  return "# Octomap OcTree file\n# (comment)\n#\nid SemanticOcTree\nsize " + std::to_string(size) +
+         "\nres " + res + "\ndata\n" + nodes;
+}
+// One node as SemanticOcTree writes it: log-odds, label, visits, confidence, no top-k, children.
+std::string OtNode(uint8_t children) {
+  std::string b(12, '\0');
+  const float value = 0.85F, confidence = 0.5F;
+  const uint16_t visits = 1;
+  std::memcpy(b.data(), &value, 4);
+  b[4] = 4;
+  std::memcpy(b.data() + 5, &visits, 2);
+  std::memcpy(b.data() + 7, &confidence, 4);
+  b += static_cast<char>(children);  // b[11] = 0: no top-k
+  return b;
+}
+
+void ExpectReadError(const fs::path& path, const std::string& expected) {
+  try {
+    ReadSemanticTree(path);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), path.string() + ": " + expected);
+  }
+}
+
+TEST(MapIo, FuzzRegressions) {
+  TempDir dir;
+  // 16 single-child levels then a leaf: a voxel at full depth reads.
+  std::string chain;
+  for (int i = 0; i < 16; ++i) chain += OtNode(0x80);
+  testing::WriteText(dir / "d16.ot", OtBytes("0.15", chain + OtNode(0), 17));
+  const auto tree = ReadSemanticTree(dir / "d16.ot");
+  EXPECT_EQ(tree->size(), 17U);
+  EXPECT_EQ(tree->getNumLeafNodes(), 1U);
+  // One level more has no key: refused (it used to be read into a tree deeper than OctoMap's).
+  testing::WriteText(dir / "d17.ot", OtBytes("0.15", OtNode(0x80) + chain + OtNode(0), 18));
+  ExpectReadError(dir / "d17.ot", "data: truncated or corrupt tree data");
+  // A resolution that makes point queries overflow OctoMap's int keys (UBSan).
+  testing::WriteText(dir / "res.ot", OtBytes("1e-300", OtNode(0), 1));
+  ExpectReadError(dir / "res.ot", "res: expected 0.001..10 m, got 0.000000");
+  // Truncated inside the children: an Error, and (under LSan, tests/fuzz) no leaked tree.
+  testing::WriteText(dir / "cut.ot", OtBytes("0.15", OtNode(0xFF) + OtNode(0xFF), 17));
+  ExpectReadError(dir / "cut.ot", "data: truncated or corrupt tree data");
 }
 
 }  // namespace
