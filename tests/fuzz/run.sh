@@ -24,6 +24,8 @@ formats=("$@")
 [ ${#formats[@]} -gt 0 ] || formats=("${all[@]}")
 
 # Inputs a harness may take (bytes): seeds are < 4 KB; room to grow, small enough to stay fast.
+# No input of a few KB needs more than 256 MB in one allocation: -malloc_limit_mb=256 makes a
+# size field trusted for an allocation a finding.
 max_len() {
   case $1 in
     db3) echo 16384 ;;
@@ -47,7 +49,7 @@ run_one() {
   local f=$1 bin="$build/fuzz/fuzz_$f" log="$work/logs/$f.log"
   local corpus="$work/corpus/$f" findings="$work/findings/$f"
   mkdir -p "$corpus" "$findings"
-  local opts=(-rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 -max_len="$(max_len "$f")"
+  local opts=(-rss_limit_mb=2048 -malloc_limit_mb=256 -timeout=10 -max_len="$(max_len "$f")"
               -artifact_prefix="$findings/" -print_final_stats=1)
   [ -f "$here/dict/$f.dict" ] && opts+=(-dict="$here/dict/$f.dict")
   local replay=("$here"/corpus/"$f"/*)

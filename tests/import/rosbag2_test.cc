@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <lz4frame.h>
 #include <sqlite3.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <zlib.h>
 #include <zstd.h>
@@ -22,6 +23,7 @@
 #include "pipeline/db/database.h"
 #include "pipeline/db/stage_run.h"
 #include "pipeline/import/rosbag2/bag.h"
+#include "pipeline/import/rosbag2/mcap.h"
 #include "pipeline/import/rosbag2/messages.h"
 #include "pipeline/import/rosbag2/rosbag2_import.h"
 #include "pipeline/io/flight.h"
@@ -269,7 +271,10 @@ void Record(std::string& out, uint8_t op, const std::string& content) {
   out += content;
 }
 
-enum class Corrupt { kNone, kBadCompressedBytes };
+// kHugeUncompressedSize: compressed chunks claim 8 GiB of records (tests/fuzz found a reader
+// that allocated whatever a chunk claimed).
+enum class Corrupt { kNone, kBadCompressedBytes, kHugeUncompressedSize };
+constexpr uint64_t kHugeSize = uint64_t{1} << 33;
 
 // An MCAP file: schemas and channels up front, then `per_chunk` messages per chunk, chunk i
 // compressed with compressions[i % size], then DataEnd, Footer, magic.
@@ -328,7 +333,8 @@ std::string McapBytes(const BagSpec& bag, const std::vector<std::string>& compre
     c.clear();
     Le<uint64_t>(c, t0);
     Le<uint64_t>(c, t1);
-    Le<uint64_t>(c, records.size());
+    const bool huge = corrupt == Corrupt::kHugeUncompressedSize && !compression.empty();
+    Le<uint64_t>(c, huge ? kHugeSize : records.size());
     Le<uint32_t>(c, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(records.data()),
                                                 static_cast<uInt>(records.size()))));
     LeStr(c, compression);
@@ -647,6 +653,46 @@ TEST_F(Rosbag2Test, Lz4ChunkThatDoesNotDecompress) {
   const std::string e = ImportError({});
   EXPECT_NE(e.find("lz4"), std::string::npos) << e;
   EXPECT_NE(e.find("bag_0.mcap"), std::string::npos) << e;
+}
+
+// This process's peak resident memory so far, in MiB.
+long PeakRssMib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024;  // KiB on Linux
+}
+
+// Before the fix these allocated (and zeroed) the claimed 8 GiB up front; now the buffer grows
+// with what the chunk really holds and the size mismatch is the error.
+TEST_F(Rosbag2Test, ZstdChunkClaimingGigabytes) {
+  WriteMcapBag(Scene("rgb8", "16UC1", PoseSource::kPoseStamped, false), {"zstd"},
+               Corrupt::kHugeUncompressedSize);
+  const std::string e = ImportError({});
+  EXPECT_NE(e.find("bag_0.mcap: record 0x06 at offset "), std::string::npos) << e;
+  EXPECT_NE(e.find(" uncompressed_size: is 8589934592, zstd gave "), std::string::npos) << e;
+  EXPECT_LT(PeakRssMib(), 1024);
+}
+
+TEST_F(Rosbag2Test, Lz4ChunkClaimingGigabytes) {
+  WriteMcapBag(Scene("rgb8", "16UC1", PoseSource::kPoseStamped, false), {"lz4"},
+               Corrupt::kHugeUncompressedSize);
+  const std::string e = ImportError({});
+  EXPECT_NE(e.find(" uncompressed_size: is 8589934592, lz4 gave "), std::string::npos) << e;
+  EXPECT_LT(PeakRssMib(), 1024);
+}
+
+// Inputs tests/fuzz found (tests/fuzz/regressions/mcap/): each must be a plain Error.
+TEST(Rosbag2FuzzRegressions, McapFindingsAreErrors) {
+  const fs::path dir = fs::path(SEMEXP_SOURCE_DIR) / "tests/fuzz/regressions/mcap";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    ++files;
+    EXPECT_THROW(rosbag2::ReadMcap(entry.path(), [](const rosbag2::TopicInfo&, int64_t,
+                                                    std::span<const uint8_t>) {}),
+                 Error)
+        << entry.path();
+  }
+  EXPECT_GE(files, 1);
 }
 
 TEST_F(Rosbag2Test, FileCompressionRefused) {

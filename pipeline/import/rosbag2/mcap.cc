@@ -4,6 +4,7 @@
 #include <zlib.h>
 #include <zstd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -187,21 +188,21 @@ class McapReader {
     } else {
       Require(uncompressed_size <= (uint64_t(1) << 34), file_, where + " uncompressed_size",
               "implausibly large (" + std::to_string(uncompressed_size) + ")");
-      buffer_.resize(static_cast<size_t>(uncompressed_size));
+      // The buffer grows with what the data really decompresses to: a few bytes claiming GBs
+      // must not allocate them (found by tests/fuzz/fuzz_mcap).
+      size_t produced = 0;
       if (compression == "zstd") {
-        const size_t n =
-            ZSTD_decompress(buffer_.data(), buffer_.size(), records.data(), records.size());
-        Require(!ZSTD_isError(n), file_, where,
-                std::string("zstd chunk does not decompress: ") + ZSTD_getErrorName(n));
-        Require(n == buffer_.size(), file_, where + " uncompressed_size",
-                "is " + std::to_string(uncompressed_size) + ", zstd gave " + std::to_string(n));
+        produced = Zstd(records, uncompressed_size, where);
       } else if (compression == "lz4") {
-        Lz4(records, where);
+        produced = Lz4(records, uncompressed_size, where);
       } else {
         throw Error(file_, where + " compression",
                     "unsupported chunk compression '" + compression + "' (expected '', lz4, zstd)");
       }
-      plain = buffer_;
+      Require(produced == uncompressed_size, file_, where + " uncompressed_size",
+              "is " + std::to_string(uncompressed_size) + ", " + compression + " gave " +
+                  std::to_string(produced));
+      plain = std::span<const uint8_t>(buffer_.data(), produced);
     }
     if (crc != 0) {
       uLong actual = crc32(0L, Z_NULL, 0);
@@ -231,7 +232,44 @@ class McapReader {
     }
   }
 
-  void Lz4(std::span<const uint8_t> records, const std::string& where) {
+  // Room for more output after `used` bytes: doubles the buffer, never past `limit` (the chunk's
+  // uncompressed_size). False when the buffer already holds `limit` bytes.
+  bool Grow(size_t used, uint64_t limit) {
+    if (buffer_.size() > limit) buffer_.resize(static_cast<size_t>(limit));  // an earlier chunk's
+    if (used < buffer_.size()) return true;
+    if (used >= limit) return false;
+    const uint64_t want = std::max<uint64_t>(uint64_t{1} << 16, uint64_t{used} * 2);
+    buffer_.resize(static_cast<size_t>(std::min(want, limit)));
+    return true;
+  }
+
+  // Decompresses a zstd chunk into buffer_; returns the bytes produced (≤ limit).
+  size_t Zstd(std::span<const uint8_t> records, uint64_t limit, const std::string& where) {
+    std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
+    Require(ctx != nullptr, file_, where, "cannot create a zstd context");
+    ZSTD_inBuffer in{records.data(), records.size(), 0};
+    size_t out_pos = 0;
+    size_t hint = 1;  // 0 once a frame is complete and flushed
+    while (in.pos < in.size || hint != 0) {
+      const bool room = Grow(out_pos, limit);
+      ZSTD_outBuffer out{buffer_.data(), buffer_.size(), out_pos};
+      const size_t in_before = in.pos;
+      hint = ZSTD_decompressStream(ctx.get(), &out, &in);
+      Require(!ZSTD_isError(hint), file_, where,
+              std::string("zstd chunk does not decompress: ") + ZSTD_getErrorName(hint));
+      const bool progress = in.pos != in_before || out.pos != out_pos;
+      out_pos = out.pos;
+      if (!progress) {
+        Require(false, file_, where,
+                room ? "zstd chunk does not decompress: input ends early"
+                     : "zstd chunk holds more than its uncompressed_size");
+      }
+    }
+    return out_pos;
+  }
+
+  // Decompresses an lz4 frame chunk into buffer_; returns the bytes produced (≤ limit).
+  size_t Lz4(std::span<const uint8_t> records, uint64_t limit, const std::string& where) {
     LZ4F_dctx* raw = nullptr;
     Require(!LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION)), file_, where,
             "cannot create an lz4 context");
@@ -239,6 +277,7 @@ class McapReader {
         raw, &LZ4F_freeDecompressionContext);
     size_t in_pos = 0, out_pos = 0, hint = 1;
     while (hint != 0) {
+      const bool room = Grow(out_pos, limit);
       size_t in_n = records.size() - in_pos, out_n = buffer_.size() - out_pos;
       hint = LZ4F_decompress(ctx.get(), buffer_.data() + out_pos, &out_n, records.data() + in_pos,
                              &in_n, nullptr);
@@ -248,12 +287,11 @@ class McapReader {
       out_pos += out_n;
       if (hint != 0 && in_n == 0 && out_n == 0) {
         Require(false, file_, where,
-                out_pos == buffer_.size() ? "lz4 chunk holds more than its uncompressed_size"
-                                          : "lz4 chunk does not decompress: input ends early");
+                room ? "lz4 chunk does not decompress: input ends early"
+                     : "lz4 chunk holds more than its uncompressed_size");
       }
     }
-    Require(out_pos == buffer_.size(), file_, where + " uncompressed_size",
-            "is " + std::to_string(buffer_.size()) + ", lz4 gave " + std::to_string(out_pos));
+    return out_pos;
   }
 
   TopicInfo Resolve(const Channel& channel) const {
