@@ -121,6 +121,12 @@ World LoadWorld(const fs::path& path) {
   } catch (const json::parse_error& e) {
     throw Error(file, "byte " + std::to_string(e.byte),
                 "JSON parse error (truncated or malformed)");
+  } catch (const json::exception& e) {
+    // The parser throws out_of_range for a number beyond double ("1e400"; found by tests/fuzz).
+    const std::string what = e.what();
+    const size_t tag = what.find("] ");  // "[json.exception.out_of_range.406] number overflow ..."
+    throw Error(file, "",
+                "JSON parse error: " + (tag == std::string::npos ? what : what.substr(tag + 2)));
   }
   const Reader r(file);
   World world;

@@ -80,6 +80,10 @@ TEST(World, BadWorldsNameFileAndField) {
             std::string::npos);
   EXPECT_NE(ErrorOfWorld(std::string(kMinimal).substr(0, 200)).find("JSON parse error"),
             std::string::npos);
+  // tests/fuzz: a number beyond double escaped as nlohmann's out_of_range, not an Error.
+  EXPECT_NE(ErrorOfWorld(Replaced(kMinimal, "\"yaw\": 0.5", "\"yaw\": -1e3080"))
+                .find("w.json: JSON parse error: number overflow parsing '-1e3080'"),
+            std::string::npos);
   EXPECT_NE(ErrorOfWorld(Replaced(kMinimal, "\"size\": [1, 0.5, 0.1], ", ""))
                 .find("w.json: objects[0].parts[0].size: missing field"),
             std::string::npos);
