@@ -25,6 +25,7 @@
 #include "pipeline/import/rosbag2/bag.h"
 #include "pipeline/import/rosbag2/mcap.h"
 #include "pipeline/import/rosbag2/messages.h"
+#include "pipeline/import/rosbag2/metadata.h"
 #include "pipeline/import/rosbag2/rosbag2_import.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/io/image_io.h"
@@ -693,6 +694,35 @@ TEST(Rosbag2FuzzRegressions, McapFindingsAreErrors) {
         << entry.path();
   }
   EXPECT_GE(files, 1);
+}
+
+// tests/fuzz: yaml-cpp's BadSubscript (operator[] on a scalar) escaped ReadBagMetadata.
+TEST(Rosbag2FuzzRegressions, MetadataOfTheWrongShapeIsAnError) {
+  const fs::path path =
+      fs::path(::testing::TempDir()) / ("semexp_metadata_" + std::to_string(::getpid()) + ".yaml");
+  auto error_of = [&](const std::string& yaml) -> std::string {
+    WriteText(path, yaml);
+    try {
+      rosbag2::ReadBagMetadata(path);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string head =
+      "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n";
+  EXPECT_EQ(
+      error_of(head + "  topics_with_message_count:\n    - not a mapping\n"
+                      "  relative_file_paths: [bag_0.db3]\n"),
+      path.string() + ": topics_with_message_count[0]: expected a mapping with 'topic_metadata'");
+  EXPECT_EQ(error_of(head + "  files:\n    - bag_0.db3\n"),
+            path.string() + ": files[0]: expected a mapping with 'path'");
+  EXPECT_EQ(error_of("just a scalar\n"),
+            path.string() + ": rosbag2_bagfile_information: missing; not a rosbag2 metadata.yaml");
+  const fs::path found = fs::path(SEMEXP_SOURCE_DIR) /
+                         "tests/fuzz/regressions/rosbag2_metadata/crash-topic-entry-scalar.yaml";
+  EXPECT_THROW(rosbag2::ReadBagMetadata(found), Error);
+  fs::remove(path);
 }
 
 TEST_F(Rosbag2Test, FileCompressionRefused) {

@@ -14,16 +14,10 @@ std::string Text(const YAML::Node& node, const std::string& file, const std::str
   return node.as<std::string>();
 }
 
-}  // namespace
-
-BagMetadata ReadBagMetadata(const fs::path& path) {
-  const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    throw Error(file, "yaml", std::string("cannot parse: ") + e.what());
-  }
+// The fields of a parsed metadata.yaml.
+BagMetadata ReadFields(const YAML::Node& root, const std::string& file) {
+  Require(root.IsMap(), file, "rosbag2_bagfile_information",
+          "missing; not a rosbag2 metadata.yaml");
   const YAML::Node info = root["rosbag2_bagfile_information"];
   Require(info && info.IsMap(), file, "rosbag2_bagfile_information",
           "missing; not a rosbag2 metadata.yaml");
@@ -51,8 +45,9 @@ BagMetadata ReadBagMetadata(const fs::path& path) {
     }
   } else if (const YAML::Node files = info["files"]; files && files.IsSequence()) {
     for (size_t i = 0; i < files.size(); ++i) {
-      meta.relative_file_paths.push_back(
-          Text(files[i]["path"], file, "files[" + std::to_string(i) + "].path"));
+      const std::string field = "files[" + std::to_string(i) + "]";
+      Require(files[i].IsMap(), file, field, "expected a mapping with 'path'");
+      meta.relative_file_paths.push_back(Text(files[i]["path"], file, field + ".path"));
     }
   }
   Require(!meta.relative_file_paths.empty(), file, "relative_file_paths",
@@ -61,6 +56,7 @@ BagMetadata ReadBagMetadata(const fs::path& path) {
     Require(topics.IsSequence(), file, "topics_with_message_count", "expected a list");
     for (size_t i = 0; i < topics.size(); ++i) {
       const std::string field = "topics_with_message_count[" + std::to_string(i) + "]";
+      Require(topics[i].IsMap(), file, field, "expected a mapping with 'topic_metadata'");
       const YAML::Node tm = topics[i]["topic_metadata"];
       Require(tm && tm.IsMap(), file, field + ".topic_metadata", "missing");
       TopicInfo topic;
@@ -73,6 +69,25 @@ BagMetadata ReadBagMetadata(const fs::path& path) {
     }
   }
   return meta;
+}
+
+}  // namespace
+
+BagMetadata ReadBagMetadata(const fs::path& path) {
+  const std::string file = path.string();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw Error(file, "yaml", std::string("cannot parse: ") + e.what());
+  }
+  // yaml-cpp throws on operator[] of a scalar: every node subscripted is checked to be a
+  // mapping first, and anything else it throws still becomes an Error (tests/fuzz).
+  try {
+    return ReadFields(root, file);
+  } catch (const YAML::Exception& e) {
+    throw Error(file, "yaml", std::string("unexpected structure: ") + e.what());
+  }
 }
 
 }  // namespace semexp::import::rosbag2
