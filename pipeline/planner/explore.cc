@@ -1,10 +1,15 @@
 #include "pipeline/planner/explore.h"
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <system_error>
+#include <vector>
 
 #include "pipeline/app/records.h"
 #include "pipeline/app/stage.h"
@@ -38,28 +43,38 @@ bool AllLabelled(const map::SemanticOcTree& tree, double threshold) {
   return occupied > 0;
 }
 
-void RecordPlan(db::Database& database, int64_t run_id, int iteration, const Plan& plan,
-                const View& flown, double plan_seconds, double path_length,
+// One planning iteration as the planner log records it.
+struct PlanRecord {
+  int iteration = 0;
+  Plan plan;
+  View flown;
+  double plan_seconds = 0;
+  double path_length = 0;
+};
+
+// Inside the caller's transaction: the planner log is replaced only when the whole run succeeds,
+// so a failed or killed explore leaves the previous log as it was.
+void RecordPlan(db::Database& database, int64_t run_id, const PlanRecord& r,
                 const std::string& utility) {
-  db::Transaction tx(database);
+  const Plan& plan = r.plan;
   database
       .Prepare(
           "INSERT INTO iterations (iteration, stage_run_id, x, y, z, yaw, gain, tree_size,"
           " plan_seconds, path_length, utility) VALUES (?,?,?,?,?,?,?,?,?,?,?)")
-      .Run(iteration, run_id, flown.position_W.x(), flown.position_W.y(), flown.position_W.z(),
-           flown.yaw, plan.nodes[static_cast<size_t>(plan.best)].branch_gain,
-           static_cast<int>(plan.nodes.size()), plan_seconds, path_length, utility);
+      .Run(r.iteration, run_id, r.flown.position_W.x(), r.flown.position_W.y(),
+           r.flown.position_W.z(), r.flown.yaw,
+           plan.nodes[static_cast<size_t>(plan.best)].branch_gain,
+           static_cast<int>(plan.nodes.size()), r.plan_seconds, r.path_length, utility);
   auto insert = database.Prepare(
       "INSERT INTO candidates (iteration, node, parent, x, y, z, yaw, gain, branch_gain, chosen,"
       " stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const TreeNode& n = plan.nodes[i];
-    insert.Run(iteration, static_cast<int>(i),
+    insert.Run(r.iteration, static_cast<int>(i),
                n.parent < 0 ? std::optional<int>() : std::optional<int>(n.parent),
                n.view.position_W.x(), n.view.position_W.y(), n.view.position_W.z(), n.view.yaw,
                n.gain, n.branch_gain, static_cast<int>(i) == plan.best ? 1 : 0, run_id);
   }
-  tx.Commit();
 }
 
 }  // namespace
@@ -149,8 +164,9 @@ void Explore(ExploreOptions options, app::StageContext& ctx) {
   options.integrator.num_classes = static_cast<int>(labels.size());
   options.integrator.Check();
   ctx.run->AddArtifact(db::Role::kIn, options.world);
-  // The run keeps its world: replay and metrics need nothing outside the run directory.
-  WriteFileAtomic(ctx.run_dir / "world.json", ReadFile(options.world));
+  // The run keeps its world (replay and metrics need nothing outside the run directory); it is
+  // written only with the flight, so a failed explore leaves the previous one.
+  const std::string world_text = ReadFile(options.world);
 
   const std::string noise_path =
       options.noise_model.empty() ? segmentation::DefaultNoiseModelPath() : options.noise_model;
@@ -195,7 +211,7 @@ void Explore(ExploreOptions options, app::StageContext& ctx) {
   };
 
   const int64_t run_id = ctx.run->id();
-  ctx.db->Exec("DELETE FROM iterations");  // a rerun replaces the planner log (cascades)
+  std::vector<PlanRecord> log;
   View current{world.start_position, world.start_yaw};
   for (int k = 0; k < options.spin_steps; ++k) {
     capture({current.position_W, current.yaw + 2 * std::numbers::pi * k / options.spin_steps}, 0);
@@ -229,8 +245,8 @@ void Explore(ExploreOptions options, app::StageContext& ctx) {
     for (size_t b = 2; b < plan.branch.size(); ++b) {
       reseed.push_back(plan.nodes[static_cast<size_t>(plan.branch[b])].view);
     }
-    RecordPlan(*ctx.db, run_id, it, plan, target, plan_seconds,
-               (target.position_W - current.position_W).norm(), options.utility);
+    log.push_back(
+        {it, plan, target, plan_seconds, (target.position_W - current.position_W).norm()});
     last_recorded = it;
     current = target;
     capture(current, it);
@@ -241,21 +257,39 @@ void Explore(ExploreOptions options, app::StageContext& ctx) {
     }
   }
   progress.Done();
-  if (last_recorded > 0) {
-    ctx.db->Prepare("UPDATE iterations SET termination_reason = ? WHERE iteration = ?")
-        .Run(reason, last_recorded);
-  }
 
+  // Everything is written under temporary names first; the database (planner log, frames) and
+  // then the files are replaced only once the whole run has succeeded.
   writer.Finish();
-  staging.Commit();
   const fs::path map_dir = ctx.run_dir / "map";
   EnsureWritableDir(map_dir);
   const fs::path final_map = map_dir / "explore_final.ot";
-  const fs::path tmp = map_dir / ".explore_final.ot.tmp";
+  const fs::path tmp = map_dir / (".explore_final.ot.tmp-" + std::to_string(::getpid()));
+  struct RemoveUnlessPublished {
+    const fs::path& path;
+    ~RemoveUnlessPublished() {
+      std::error_code ignored;
+      fs::remove(path, ignored);  // a no-op once renamed
+    }
+  } tmp_guard{tmp};
   map::WriteSemanticTree(tree, tmp);
-  fs::rename(tmp, final_map);
+  {
+    db::Transaction tx(*ctx.db);
+    ctx.db->Exec("DELETE FROM iterations");  // a rerun replaces the planner log (cascades)
+    for (const PlanRecord& r : log) RecordPlan(*ctx.db, run_id, r, options.utility);
+    if (last_recorded > 0) {
+      ctx.db->Prepare("UPDATE iterations SET termination_reason = ? WHERE iteration = ?")
+          .Run(reason, last_recorded);
+    }
+    app::RecordFrames(*ctx.db, run_id, io::ReadFlight(staging.path()));
+    tx.Commit();
+  }
+  staging.Commit();
+  std::error_code ec;
+  fs::rename(tmp, final_map, ec);
+  if (ec) throw Error(final_map.string(), "", "cannot publish: " + ec.message());
+  WriteFileAtomic(ctx.run_dir / "world.json", world_text);
 
-  app::RecordFrames(*ctx.db, run_id, io::ReadFlight(ctx.run_dir / "flight"));
   ctx.run->AddOutputsUnder(ctx.run_dir / "flight");
   ctx.run->AddArtifact(db::Role::kOut, final_map);
   ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "world.json");
