@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "pipeline/app/recorded.h"
 #include "pipeline/app/stage.h"
@@ -58,8 +59,20 @@ std::vector<RecordedIteration> RecordedIterations(db::Database& database) {
   return out;
 }
 
-void ScoreCandidates(db::Database& database, int64_t run_id, int iteration,
-                     const Visibility& visibility, const UtilityParams& params, double res) {
+// One row of candidate_scores.
+struct Score {
+  int iteration;
+  int node;
+  Utility utility;
+  double gain;
+  double branch_gain;
+  bool chosen;
+};
+
+// Appends the scores of `iteration`'s candidates to `scores` (written only when the whole replay
+// succeeds, so a failed or killed one leaves the previous scores as they were).
+void ScoreCandidates(db::Database& database, int iteration, const Visibility& visibility,
+                     const UtilityParams& params, double res, std::vector<Score>& scores) {
   struct Candidate {
     int node;
     int parent;
@@ -92,10 +105,6 @@ void ScoreCandidates(db::Database& database, int64_t run_id, int iteration,
           DiscountedGain(c.gain[static_cast<size_t>(u)], c.path_length, params);
     }
   }
-  db::Transaction tx(database);
-  auto insert = database.Prepare(
-      "INSERT OR REPLACE INTO candidate_scores (iteration, node, utility, gain, branch_gain,"
-      " chosen, stage_run_id) VALUES (?,?,?,?,?,?,?)");
   for (int u = 0; u < kNumUtilities; ++u) {
     int best = 0;
     for (size_t i = 0; i < nodes.size(); ++i) {
@@ -105,10 +114,23 @@ void ScoreCandidates(db::Database& database, int64_t run_id, int iteration,
       }
     }
     for (size_t i = 0; i < nodes.size(); ++i) {
-      insert.Run(iteration, nodes[i].node, std::string(UtilityName(static_cast<Utility>(u))),
-                 nodes[i].gain[static_cast<size_t>(u)], nodes[i].branch[static_cast<size_t>(u)],
-                 static_cast<int>(i) == best ? 1 : 0, run_id);
+      scores.push_back({iteration, nodes[i].node, static_cast<Utility>(u),
+                        nodes[i].gain[static_cast<size_t>(u)],
+                        nodes[i].branch[static_cast<size_t>(u)], static_cast<int>(i) == best});
     }
+  }
+}
+
+// Replaces candidate_scores by `scores` in one transaction.
+void WriteScores(db::Database& database, int64_t run_id, const std::vector<Score>& scores) {
+  db::Transaction tx(database);
+  database.Exec("DELETE FROM candidate_scores");
+  auto insert = database.Prepare(
+      "INSERT OR REPLACE INTO candidate_scores (iteration, node, utility, gain, branch_gain,"
+      " chosen, stage_run_id) VALUES (?,?,?,?,?,?,?)");
+  for (const Score& s : scores) {
+    insert.Run(s.iteration, s.node, std::string(UtilityName(s.utility)), s.gain, s.branch_gain,
+               s.chosen ? 1 : 0, run_id);
   }
   tx.Commit();
 }
@@ -139,7 +161,7 @@ void Replay(const ReplayOptions& options, app::StageContext& ctx) {
   const Rrt rrt(tree, world.bounds, explore.planner);
   const Evaluator evaluator = EvaluatorFromName(explore.evaluator);
   const double res = tree.getResolution();
-  if (options.mode == "counterfactual") ctx.db->Exec("DELETE FROM candidate_scores");
+  std::vector<Score> scores;
 
   size_t next_frame = 0;
   cloud::AnnotatedCloud cloud;
@@ -157,7 +179,7 @@ void Replay(const ReplayOptions& options, app::StageContext& ctx) {
     }
     const Visibility visibility(tree, world.bounds, explore.view, evaluator);
     if (options.mode == "counterfactual") {
-      ScoreCandidates(*ctx.db, ctx.run->id(), r.iteration, visibility, explore.utility_params, res);
+      ScoreCandidates(*ctx.db, r.iteration, visibility, explore.utility_params, res, scores);
     } else {
       std::mt19937_64 rng(StreamSeed(explore.seed, static_cast<uint64_t>(r.iteration)));
       const Plan plan = rrt.Grow(
@@ -188,6 +210,7 @@ void Replay(const ReplayOptions& options, app::StageContext& ctx) {
     progress.Tick();
   }
   progress.Done();
+  if (options.mode == "counterfactual") WriteScores(*ctx.db, ctx.run->id(), scores);
   ctx.Log(options.mode + ": " + std::to_string(recorded.size()) + " iterations " +
           (options.mode == "verify" ? "reproduced" : "scored with all utilities"));
 }
