@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <regex>
 
 #include "pipeline/app/cli.h"
 #include "pipeline/core/error.h"
@@ -10,6 +11,18 @@
 namespace semexp::app {
 
 std::string Version() { return SEMEXP_VERSION; }
+
+namespace {
+
+// An error found while writing under a staging name (RUN/.map.tmp-123/map.ot, see StagingDir and
+// WriteFileAtomic) names the output the user knows (RUN/map/map.ot): the staged one is gone.
+Error NamingPublishedFile(const Error& e) {
+  static const std::regex kStaged(R"((^|/)\.([^/]+)\.tmp-[0-9]+(/|$))");
+  const std::string file = std::regex_replace(e.file(), kStaged, "$1$2$3");
+  return file == e.file() ? e : Error(file, e.field(), e.message(), e.code());
+}
+
+}  // namespace
 
 void StageContext::Log(const std::string& line) const {
   if (!quiet) std::cerr << "semexp-" << stage << ": " << line << "\n";
@@ -67,6 +80,10 @@ int Stage::Main(int argc, char** argv, const std::function<void()>& check,
     ctx.run = &stage_run;
     try {
       run(ctx);
+    } catch (const Error& e) {
+      const Error shown = NamingPublishedFile(e);
+      stage_run.Fail(shown.what());
+      throw shown;
     } catch (const std::exception& e) {
       stage_run.Fail(e.what());
       throw;

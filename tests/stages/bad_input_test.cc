@@ -534,7 +534,9 @@ TEST(DiskFull, FuseOverTheLimitFailsAndKeepsThePreviousMap) {
   const std::string err = ReadText(dir / "err");
   EXPECT_EQ(CountLines(err), 1) << err;
   EXPECT_NE(err.find("write failed"), std::string::npos) << err;
-  EXPECT_NE(err.find(".ot"), std::string::npos) << err;
+  // The published name (map/...), not the staging directory's, which is gone.
+  EXPECT_NE(err.find(run.string() + "/map/"), std::string::npos) << err;
+  EXPECT_EQ(err.find(".tmp-"), std::string::npos) << err;
   EXPECT_EQ(testing::TreeDiff(files_before, testing::HashTree(run)), std::vector<std::string>{});
   EXPECT_EQ(testing::DataDigest(run / "run.db"), data_before);
   const Rows last = LastStageRun(run / "run.db");
