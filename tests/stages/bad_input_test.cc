@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -383,7 +384,7 @@ std::vector<Case> Cases() {
 }
 
 // One good run through every stage, shared by all cases (copied per case).
-class BadInput : public ::testing::TestWithParam<Case> {
+class BadInput : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
@@ -448,12 +449,11 @@ std::string Expand(std::string args, const fs::path& dir) {
   return args;
 }
 
-TEST_P(BadInput, FailsCleanlyNamingFileAndField) {
-  const Case& c = GetParam();
-  const fs::path dir = *dir_ / c.name;
-  fs::copy(Base(), dir, fs::copy_options::recursive);
+// One case: corrupt, run, check. Returns the stage's stderr for the summary.
+std::string Check(const Case& c, const fs::path& dir, const fs::path& base) {
+  fs::copy(base, dir, fs::copy_options::recursive);
   c.corrupt(dir);
-  if (HasFatalFailure()) return;
+  if (::testing::Test::HasFatalFailure()) return "(corruption failed)";
 
   const auto files_before = testing::HashTree(dir);
   const fs::path run_db = dir / "run/run.db";
@@ -495,13 +495,22 @@ TEST_P(BadInput, FailsCleanlyNamingFileAndField) {
     EXPECT_EQ(after.status, "failed");
     EXPECT_NE(after.error.find(c.file), std::string::npos) << after.error;
   }
-  if (!HasFailure()) fs::remove_all(dir);
+  return r.err;
 }
 
-// A named function: gtest's macro shadows a lambda's parameter (-Wshadow).
-std::string CaseName(const ::testing::TestParamInfo<Case>& param) { return param.param.name; }
-
-INSTANTIATE_TEST_SUITE_P(EveryStage, BadInput, ::testing::ValuesIn(Cases()), CaseName);
+// All cases in one test: the shared run is made once (ctest runs every test in its own process).
+// Prints one summary line per case: stage, case, exit code, stderr.
+TEST_F(BadInput, EveryStageFailsCleanlyNamingFileAndField) {
+  const std::vector<Case> cases = Cases();
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path dir = *dir_ / c.name;
+    const std::string err = Check(c, dir, Base());
+    std::printf("| %s | %s | %d | %s", c.stage.c_str(), c.name.c_str(), c.exit_code, err.c_str());
+    if (!HasFailure()) fs::remove_all(dir);  // kept for a look once a case failed
+  }
+  EXPECT_GE(cases.size(), 60U);
+}
 
 // Disk full: fuse at a fine resolution under a file-size limit below its map's size (but above
 // run.db's, so the database stays writable): the write fails with EFBIG, as on a full disk.
