@@ -149,8 +149,8 @@ std::vector<Case> Cases() {
       {"SimulateDegenerateBox", "simulate", sim,
        [](const fs::path& d) { Replace(d / kWorldIn, "\"size\": \\[4\\.0,", "\"size\": [0.0,"); },
        1, kWorldIn, "objects[0].parts[0].size[0]"});
-  c.push_back({"SimulateZeroWidthIsUsage", "simulate", sim + " --width 0", [](const fs::path&) {},
-               2, "", "--width", ""});
+  c.push_back({"SimulateWideHfovIsUsage", "simulate", sim + " --hfov 180", [](const fs::path&) {},
+               2, "", "--hfov: expected 0 < hfov < 180", ""});
 
   // explore on a run it explored before: a failed rerun keeps flight, planner log and map.
   const std::string exp =
