@@ -14,6 +14,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SEMEXP_WERROR "Treat warnings in our own code as errors (CI)" OFF)
 option(SEMEXP_BUILD_TESTS "Build the test suite" ON)
+option(SEMEXP_SANITIZE "Build everything with AddressSanitizer + UBSan (make test-asan)" OFF)
+if(SEMEXP_SANITIZE)
+  # Global, before any target: every library, stage and test is instrumented, so tests that spawn
+  # stages run sanitized stages too. No recovery: the first UBSan report ends the process.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
