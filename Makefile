@@ -40,6 +40,32 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# Issue 9: the test suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (g++,
+# -O1 -g, own build dir; the bench stays out). Any report fails: UBSan does not recover, leaks are
+# checked at exit (tests/sanitize/lsan.supp: third-party leaks only, each with its reason), and
+# every report, including one in a stage a test spawned and expected to fail, is written to
+# $(ASAN_BUILD)/sanitizer-logs/ with exit code 23 (not a stage's 1 or 2); any file there fails.
+ASAN_BUILD ?= build-asan
+ASAN_LOGS  := $(abspath $(ASAN_BUILD))/sanitizer-logs
+ASAN_ENV   := ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:exitcode=23 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=23 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0
+# ctest writes reports to files; the build's test discovery prints them.
+ASAN_LOGGED := $(subst exitcode=23,exitcode=23:log_path=$(ASAN_LOGS)/report,$(ASAN_ENV))
+.PHONY: test-asan
+test-asan: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_C_COMPILER=gcc -DCMAKE_CXX_COMPILER=g++ \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+	  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DSEMEXP_SANITIZE=ON
+	$(ASAN_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS)
+	@rm -rf $(ASAN_LOGS) && mkdir -p $(ASAN_LOGS)
+	@status=0; $(ASAN_LOGGED) ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) || status=1; \
+	if [ -n "$$(ls -A $(ASAN_LOGS))" ]; then \
+	  for f in $(ASAN_LOGS)/*; do echo "== $$f"; cat "$$f"; done; \
+	  echo "semexp: test-asan: $$(ls $(ASAN_LOGS) | wc -l) sanitizer report(s) in $(ASAN_LOGS)"; \
+	  status=1; \
+	fi; exit $$status
+
 # The paper's experiment (pipeline/experiments/paper.yaml): make rules are generated from the
 # experiment file, then run; every run is runs/paper/CONFIG/seed_N, the report reports/paper/.
 # `make paper SEEDS=10` runs seeds 1..10 for 95 % intervals; a second `make paper` redoes
