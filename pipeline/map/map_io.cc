@@ -1,8 +1,8 @@
 #include "pipeline/map/map_io.h"
 
+#include <fcntl.h>
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,8 +10,8 @@
 #include <bitset>
 #include <fstream>
 #include <iostream>
-#include <streambuf>
 #include <sstream>
+#include <streambuf>
 
 #include "pipeline/core/error.h"
 
@@ -94,14 +94,10 @@ std::unique_ptr<SemanticOcTree> ReadSemanticTree(const fs::path& path) {
   SemanticOcTree::EnsureRegistered();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string(), "", "cannot open map (run semexp-fuse first)");
-  std::unique_ptr<octomap::AbstractOcTree> tree;
   const QuietOctomap quiet;
-  try {
-    tree.reset(octomap::AbstractOcTree::read(in));
-  } catch (const Error& e) {
-    throw Error(path.string(), "data", "truncated or corrupt tree data");
-  }
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
   if (!tree) throw Error(path.string(), "header", "not a readable OctoMap .ot file");
+  if (!in) throw Error(path.string(), "data", "truncated or corrupt tree data");
   auto* semantic = dynamic_cast<SemanticOcTree*>(tree.get());
   if (semantic == nullptr) {
     throw Error(path.string(), "id",

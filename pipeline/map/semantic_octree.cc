@@ -4,8 +4,6 @@
 #include <istream>
 #include <ostream>
 
-#include "pipeline/core/error.h"
-
 namespace semexp::map {
 namespace {
 
@@ -58,12 +56,18 @@ std::ostream& SemanticOcTree::writeData(std::ostream& s) const {
   return s;
 }
 
+// Fails through the stream, as OctoMap's own readData does: AbstractOcTree::read() holds the tree
+// it created in a raw pointer, so an exception from here leaked the whole tree.
 std::istream& SemanticOcTree::readData(std::istream& s) {
   clear();
   topk_pool_.clear();
   root = new SemanticOcTreeNode();
   ReadRecursive(root, s);
-  if (!s) throw Error("", "SemanticOcTree", "truncated or corrupt tree data");
+  if (!s) {
+    clear();  // no half-read tree
+    topk_pool_.clear();
+    return s;
+  }
   tree_size = calcNumNodes();
   return s;
 }

@@ -112,7 +112,14 @@ TEST(MapIo, BadFilesNameTheProblem) {
   WriteSemanticTree(SmallTree(), dir / "map.ot");
   const std::string bytes = testing::ReadText(dir / "map.ot");
   testing::WriteText(dir / "cut.ot", bytes.substr(0, bytes.size() - 40));
-  EXPECT_THROW(ReadSemanticTree(dir / "cut.ot"), Error);
+  try {
+    ReadSemanticTree(dir / "cut.ot");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.ot: data: truncated or corrupt tree data"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_THROW(ReadSemanticTree(dir / "missing.ot"), Error);
 }
 
