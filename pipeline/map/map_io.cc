@@ -94,9 +94,8 @@ std::unique_ptr<SemanticOcTree> ReadSemanticTree(const fs::path& path) {
   SemanticOcTree::EnsureRegistered();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string(), "", "cannot open map (run semexp-fuse first)");
-  std::unique_ptr<octomap::AbstractOcTree> tree;
   const QuietOctomap quiet;
-  tree.reset(octomap::AbstractOcTree::read(in));
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
   if (!tree) throw Error(path.string(), "header", "not a readable OctoMap .ot file");
   auto* semantic = dynamic_cast<SemanticOcTree*>(tree.get());
   if (semantic == nullptr) {

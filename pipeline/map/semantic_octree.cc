@@ -56,6 +56,8 @@ std::ostream& SemanticOcTree::writeData(std::ostream& s) const {
   return s;
 }
 
+// Fails through the stream, as OctoMap's own readData does: AbstractOcTree::read() holds the tree
+// it created in a raw pointer, so an exception from here leaked the whole tree.
 std::istream& SemanticOcTree::readData(std::istream& s) {
   clear();
   topk_pool_.clear();
@@ -63,6 +65,11 @@ std::istream& SemanticOcTree::readData(std::istream& s) {
   // Corrupt data leaves `s` failed instead of throwing: AbstractOcTree::read, which calls this,
   // would leak the tree it created (tests/fuzz); ReadSemanticTree checks the stream.
   ReadRecursive(root, 0, s);
+  if (!s) {
+    clear();  // no half-read tree
+    topk_pool_.clear();
+    return s;
+  }
   tree_size = calcNumNodes();
   return s;
 }
