@@ -299,19 +299,30 @@ json BenchFusion(const Inputs& in, json& memory_out) {
   return f;
 }
 
-// Profile: the share of Integrate spent in the ray traversal alone (TraceRay into a checksum, the
-// same rays as Integrate). Frame by frame, each Integrate timed right beside the traversal of the
-// same frame, so that both see the same machine load.
+// Profile: the share of Integrate spent in the ray traversal alone (TraceRaysInGrid into a
+// checksum, the same rays as Integrate). Frame by frame, each Integrate timed right beside the
+// traversal of the same frame, so that both see the same machine load.
 json BenchTraversal(const Inputs& in) {
-  const map::IntegratorOptions options;
+  // Single-threaded, so that the share compares like with like: the integrator's own traversal
+  // (TraceRaysInGrid into a grid around the sensor, as Integrate does) beside Integrate.
+  map::IntegratorOptions options;
+  options.threads = 1;
   map::SemanticOcTree tree(options.resolution);
   map::Integrator integrator(tree, options);
+  const int half = static_cast<int>(std::ceil(options.max_range / options.resolution)) + 3;
+  map::KeyGrid grid;
+  grid.side = 2 * half + 1;
+  grid.stride[1] = grid.side;
+  grid.stride[0] = static_cast<int64_t>(grid.side) * grid.side;
   uint64_t sink = 0;
   uint64_t steps = 0;
-  auto visit = [&](const octomap::OcTreeKey& k) {
-    sink += k[0] ^ (k[1] << 1) ^ (k[2] << 2);
+  auto visit = [&](int64_t cell) {
+    sink += static_cast<uint64_t>(cell);
     ++steps;
   };
+  std::vector<octomap::point3d> ends;
+  std::vector<map::GridRay> results;
+  std::vector<octomap::OcTreeKey> keys;
   double t_trace = 0;
   double t_integrate = 0;
   for (const auto& c : in.clouds) {
@@ -319,17 +330,22 @@ json BenchTraversal(const Inputs& in) {
     integrator.Integrate(c, nullptr);
     const auto t1 = Clock::now();
     const octomap::point3d origin = Origin(c);
+    octomap::OcTreeKey origin_key;
+    if (!tree.coordToKeyChecked(origin, origin_key)) continue;
+    for (unsigned i = 0; i < 3; ++i) grid.base[i] = std::max(0, origin_key[i] - half);
+    ends.clear();
     for (const auto& pt : c.points) {
       const octomap::point3d p(pt.p_W.x(), pt.p_W.y(), pt.p_W.z());
       const double distance = (p - origin).norm();
-      if (distance <= options.carve_range) {
-        map::TraceRay(tree, origin, p, visit);
-      } else {
-        map::TraceRay(tree, origin,
-                      origin + (p - origin).normalized() * static_cast<float>(options.carve_range),
-                      visit);
-      }
+      ends.push_back(distance <= options.carve_range
+                         ? p
+                         : origin +
+                               (p - origin).normalized() * static_cast<float>(options.carve_range));
     }
+    results.resize(ends.size());
+    keys.resize(ends.size());
+    map::TraceRaysInGrid(tree, grid, origin, origin_key, ends.data(), ends.size(), results.data(),
+                         keys.data(), visit);
     t_integrate += Seconds(t0, t1);
     t_trace += Seconds(t1, Clock::now());
   }
@@ -645,7 +661,8 @@ void WriteMarkdown(const json& j, const fs::path& path) {
   const int per_set = g["candidates"].get<int>() / std::max(1, g["candidate_sets"].get<int>());
   md << "\n## Where the time goes\n\n"
      << "- Fusion (semexp Integrator, " << Fmt(t["integrate_s"]) << " s for all frames in this "
-     << "pass): the ray traversal alone (TraceRay over the same rays into a checksum, timed beside "
+     << "pass, 1 thread): the ray traversal alone (TraceRaysInGrid over the same rays into a "
+        "checksum, timed beside "
      << "each frame's Integrate) takes " << Fmt(json(100 * trav)) << " % of Integrate, "
      << Fmt(t["ns_per_step"]) << " ns per voxel "
      << "step over " << t["voxel_steps"] << " steps; the remaining " << Fmt(json(100 * (1 - trav)))
