@@ -193,40 +193,35 @@ json BenchFusion(const Inputs& in, json& memory_out) {
     points += c.points.size();
   }
 
-  // Ours single-threaded first (the same map, for the CPU-time ratio), then with the default
-  // threads (the headline number and the map compared with stock's).
-  std::vector<double> ours1_t, ours_t, stock_t;
-  double ours1_cpu = 0;
-  std::string ours1_bytes;
-  {
-    map::IntegratorOptions one = options;
-    one.threads = 1;
-    map::SemanticOcTree tree(one.resolution);
-    map::Integrator integrator(tree, one);
+  // Fuses every frame into `tree`: per-frame wall times into `times`, returns the CPU seconds.
+  auto fuse_all = [&](map::SemanticOcTree& tree, const map::IntegratorOptions& o,
+                      std::vector<double>& times) {
+    map::Integrator integrator(tree, o);  // its per-frame grid is scratch, not map memory
     const double c0 = CpuSeconds();
     for (const auto& c : in.clouds) {
       const auto t0 = Clock::now();
       integrator.Integrate(c, nullptr);
-      ours1_t.push_back(Seconds(t0, Clock::now()));
+      times.push_back(Seconds(t0, Clock::now()));
     }
-    ours1_cpu = CpuSeconds() - c0;
+    return CpuSeconds() - c0;
+  };
+  // Ours single-threaded first (the same map, for the CPU-time ratio), then with the default
+  // threads (the headline number and the map compared with stock's).
+  std::vector<double> ours1_t, ours_t, stock_t;
+  std::string ours1_bytes;
+  map::IntegratorOptions one = options;
+  one.threads = 1;
+  double ours1_cpu = 0;
+  {
+    map::SemanticOcTree tree(one.resolution);
+    ours1_cpu = fuse_all(tree, one, ours1_t);
     std::ostringstream bytes;
     tree.write(bytes);
     ours1_bytes = bytes.str();
   }
   const size_t heap0 = HeapInUse();
   auto ours = std::make_unique<map::SemanticOcTree>(options.resolution);
-  double ours_cpu = 0;
-  {
-    map::Integrator integrator(*ours, options);
-    const double c0 = CpuSeconds();
-    for (const auto& c : in.clouds) {
-      const auto t0 = Clock::now();
-      integrator.Integrate(c, nullptr);
-      ours_t.push_back(Seconds(t0, Clock::now()));
-    }
-    ours_cpu = CpuSeconds() - c0;
-  }  // the integrator's per-frame grid is scratch, not map memory
+  const double ours_cpu = fuse_all(*ours, options, ours_t);
   const size_t heap_ours = HeapInUse() - heap0;
   std::ostringstream ours_bytes;
   ours->write(ours_bytes);

@@ -83,6 +83,16 @@ TEST(Integrator, OccupancyIdenticalToStockInsertPointCloud) {
   ExpectSameOccupancy(ours, stock);
 }
 
+// A 81-cell cube of grid cells centred on `centre`, laid out as the integrator's.
+KeyGrid GridAround(const octomap::OcTreeKey& centre) {
+  KeyGrid grid;
+  grid.side = 2 * 40 + 1;
+  grid.stride[1] = grid.side;
+  grid.stride[0] = static_cast<int64_t>(grid.side) * grid.side;
+  for (unsigned a = 0; a < 3; ++a) grid.base[a] = centre[a] - 40;
+  return grid;
+}
+
 // Rays with ends on voxel faces and corners, along axes and diagonals, and at random: the
 // integrator's grid traversal must visit TraceRay's keys in TraceRay's order.
 TEST(TraceRayInGrid, VisitsTraceRaysKeysInOrder) {
@@ -90,11 +100,7 @@ TEST(TraceRayInGrid, VisitsTraceRaysKeysInOrder) {
   const octomap::point3d origin(0.3F, -0.45F, 1.05F);  // on voxel faces in x and z
   octomap::OcTreeKey origin_key;
   ASSERT_TRUE(tree.coordToKeyChecked(origin, origin_key));
-  KeyGrid grid;
-  grid.side = 2 * 40 + 1;
-  grid.stride[1] = grid.side;
-  grid.stride[0] = static_cast<int64_t>(grid.side) * grid.side;
-  for (unsigned a = 0; a < 3; ++a) grid.base[a] = origin_key[a] - 40;
+  const KeyGrid grid = GridAround(origin_key);
   std::vector<octomap::point3d> ends;
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
@@ -136,11 +142,7 @@ TEST(TraceRaysInGrid, VisitsEveryRaysCells) {
   const octomap::point3d origin(-1.2F, 0.75F, 0.9F);
   octomap::OcTreeKey origin_key;
   ASSERT_TRUE(tree.coordToKeyChecked(origin, origin_key));
-  KeyGrid grid;
-  grid.side = 2 * 40 + 1;
-  grid.stride[1] = grid.side;
-  grid.stride[0] = static_cast<int64_t>(grid.side) * grid.side;
-  for (unsigned a = 0; a < 3; ++a) grid.base[a] = origin_key[a] - 40;
+  const KeyGrid grid = GridAround(origin_key);
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-1.0F, 1.0F);
   std::uniform_real_distribution<float> len(0.0F, 5.0F);
