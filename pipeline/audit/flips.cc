@@ -8,7 +8,8 @@
 namespace semexp::audit {
 
 const char* const kFlipScanSql =
-    "SELECT key_x, key_y, key_z, stage_run_id, fused_class FROM voxel_updates"
+    "SELECT key_x, key_y, key_z, stage_run_id, fused_class FROM voxel_updates AS u"
+    " WHERE EXISTS (SELECT 1 FROM stage_runs AS s WHERE s.id = u.stage_run_id AND s.status = 'ok')"
     " ORDER BY key_x, key_y, key_z, id";
 
 namespace {

@@ -67,8 +67,9 @@ struct FlipReport {
   FlipSummary summary;  // over every voxel the query selects
 };
 
-// The whole-table scan: voxel_updates in key order, each voxel's updates in id order, answered
-// by the index voxel_updates_by_key (its entries end in the rowid) without a sort.
+// The whole-table scan: voxel_updates of fuse runs that ended `ok`, in key order, each voxel's
+// updates in id order, answered by the index voxel_updates_by_key (its entries end in the rowid)
+// without a sort; the run's status by the primary key of stage_runs.
 extern const char* const kFlipScanSql;
 
 // One ordered scan with streaming aggregation: memory independent of the number of rows (the

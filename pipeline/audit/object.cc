@@ -9,8 +9,10 @@ namespace semexp::audit {
 namespace {
 
 constexpr const char* kVoxelRowsSql =
-    "SELECT frame, iteration, observed_class, fused_class, fused_conf, visits FROM voxel_updates"
-    " WHERE key_x = ?1 AND key_y = ?2 AND key_z = ?3 ORDER BY id";
+    "SELECT frame, iteration, observed_class, fused_class, fused_conf, visits"
+    " FROM voxel_updates AS u WHERE key_x = ?1 AND key_y = ?2 AND key_z = ?3"
+    " AND EXISTS (SELECT 1 FROM stage_runs AS s WHERE s.id = u.stage_run_id AND s.status = 'ok')"
+    " ORDER BY id";
 
 struct FrameCounts {
   int iteration = 0;

@@ -10,7 +10,9 @@ const char* const kVoxelHistorySql =
     "SELECT u.id, u.stage_run_id, u.frame, u.iteration, u.observed_class, u.observed_conf,"
     " u.fused_class, u.fused_conf, u.visits, u.occupancy, f.tx, f.ty, f.tz"
     " FROM voxel_updates AS u LEFT JOIN frames AS f ON f.timestamp = u.frame"
-    " WHERE u.key_x = ?1 AND u.key_y = ?2 AND u.key_z = ?3 ORDER BY u.id";
+    " WHERE u.key_x = ?1 AND u.key_y = ?2 AND u.key_z = ?3"
+    " AND EXISTS (SELECT 1 FROM stage_runs AS s WHERE s.id = u.stage_run_id AND s.status = 'ok')"
+    " ORDER BY u.id";
 
 namespace {
 

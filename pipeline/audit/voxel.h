@@ -26,7 +26,8 @@ struct Observation {
   double occupancy = 0;
 };
 
-// The query of one voxel's updates, in update order, with each frame's camera position. Binds the
+// The query of one voxel's updates, in update order, with each frame's camera position; only rows
+// of fuse runs that ended `ok` (a killed or running fuse's partial rows are not history). Binds the
 // key as ?1, ?2, ?3 and is answered by the index voxel_updates_by_key (key_x, key_y, key_z),
 // whose entries end in the rowid, so ORDER BY id needs no sort; frames by its primary key.
 extern const char* const kVoxelHistorySql;

@@ -184,11 +184,29 @@ TEST(Flips, EmptyHistoryAndBadClassIds) {
   }
 }
 
+TEST(Flips, RowsOfFuseRunsThatDidNotEndOkAreLeftOut) {
+  HistoryDb h;
+  const int64_t ok = h.AddRun("max");
+  const int64_t killed = h.AddRun("max", "fuse", "interrupted");
+  const VoxelKey a{10, 10, 10};
+  for (int c : {kChair, kSofa}) h.Add(ok, a, c);  // 1 flip
+  for (int c : {kSofa, kChair, kSofa, kChair}) h.Add(killed, a, c);
+  h.Add(killed, {11, 10, 10}, kWall);
+  const FlipReport r = ScanFlips(h.db(), FlipQuery{});
+  ASSERT_EQ(r.top.size(), 1U);
+  EXPECT_EQ(r.top[0].stage_run_id, ok);
+  EXPECT_EQ(r.top[0].updates, 2);
+  EXPECT_EQ(r.top[0].flips, 1);
+  EXPECT_EQ(r.summary.voxels, 1);
+  EXPECT_EQ(r.summary.updates, 2);
+}
+
 TEST(Flips, TheScanIsOneIndexWalkWithoutASort) {
   HistoryDb h;
   const std::string plan = Plan(h.db(), kFlipScanSql);
-  EXPECT_NE(plan.find("SCAN voxel_updates USING INDEX voxel_updates_by_key"), std::string::npos)
-      << plan;
+  EXPECT_NE(plan.find("SCAN u USING INDEX voxel_updates_by_key"), std::string::npos) << plan;
+  // Each row's fuse run status: one primary-key look-up.
+  EXPECT_NE(plan.find("SEARCH s USING INTEGER PRIMARY KEY"), std::string::npos) << plan;
   EXPECT_EQ(plan.find("TEMP B-TREE"), std::string::npos) << plan;
 }
 

@@ -18,13 +18,14 @@ class HistoryDb {
   db::Database& db() { return database_; }
 
   // A stage run of `stage` with options {"fusion": fusion} (an empty fusion: no such option).
-  int64_t AddRun(const std::string& fusion, const std::string& stage = "fuse") {
+  int64_t AddRun(const std::string& fusion, const std::string& stage = "fuse",
+                 const std::string& status = "ok") {
     const std::string options = fusion.empty() ? "{}" : R"({"fusion": ")" + fusion + R"("})";
     database_
         .Prepare(
             "INSERT INTO stage_runs (stage, version, command_line, options_json, started_at,"
-            " status, pid) VALUES (?, '0', 'x', ?, '2024-01-01T00:00:00.000Z', 'ok', 1)")
-        .Run(stage, options);
+            " status, pid) VALUES (?, '0', 'x', ?, '2024-01-01T00:00:00.000Z', ?, 1)")
+        .Run(stage, options, status);
     return database_.LastInsertRowId();
   }
 

@@ -44,6 +44,27 @@ TEST(VoxelHistory, RowsOfTheKeyInUpdateOrderWithCameras) {
   EXPECT_TRUE(ReadVoxelHistory(h.db(), {1, 2, 3}).empty());
 }
 
+// A killed fuse leaves its partial rows until the next fuse succeeds; a running one is writing
+// them: neither is history yet.
+TEST(VoxelHistory, RowsOfFuseRunsThatDidNotEndOkAreLeftOut) {
+  HistoryDb h;
+  const int64_t ok = h.AddRun("max");
+  const int64_t killed = h.AddRun("max", "fuse", "interrupted");
+  const int64_t running = h.AddRun("max", "fuse", "running");
+  const VoxelKey key{5, 6, 7};
+  h.Add(ok, key, 19, "0.0");
+  h.Add(ok, key, 23, "0.2");
+  h.Add(killed, key, 7, "0.0");
+  h.Add(running, key, 8, "0.0");
+  const std::vector<Observation> history = ReadVoxelHistory(h.db(), key);
+  ASSERT_EQ(history.size(), 2U);
+  EXPECT_EQ(history[0].stage_run_id, ok);
+  EXPECT_EQ(history[0].fused_class, 19);
+  EXPECT_EQ(history[1].fused_class, 23);
+  h.Add(killed, {1, 1, 1}, 7);
+  EXPECT_TRUE(ReadVoxelHistory(h.db(), {1, 1, 1}).empty());
+}
+
 TEST(VoxelHistory, ExtentAndNearestVoxel) {
   HistoryDb h;
   const int64_t run = h.AddRun("max");
@@ -69,6 +90,7 @@ TEST(VoxelHistory, TheQueryUsesTheKeyIndexWithoutASort) {
       << plan;
   EXPECT_NE(plan.find("USING INDEX sqlite_autoindex_frames_1 (timestamp=?)"), std::string::npos)
       << plan;
+  EXPECT_NE(plan.find("SEARCH s USING INTEGER PRIMARY KEY"), std::string::npos) << plan;
   EXPECT_EQ(plan.find("TEMP B-TREE"), std::string::npos) << plan;
   EXPECT_EQ(plan.find("SCAN"), std::string::npos) << plan;
 }
