@@ -92,10 +92,26 @@ struct Renderer::Impl {
   std::array<GLuint, 5> vbo{};
   GLsizei vertex_count = 0;
 
+  bool TryMakeCurrent() {
+    return OSMesaMakeCurrent(context, default_buffer.data(), GL_UNSIGNED_BYTE, width, height) != 0;
+  }
   void MakeCurrent() {
-    if (OSMesaMakeCurrent(context, default_buffer.data(), GL_UNSIGNED_BYTE, width, height) == 0) {
-      throw Error("renderer", "OSMesa", "OSMesaMakeCurrent failed");
+    if (!TryMakeCurrent()) throw Error("renderer", "OSMesa", "OSMesaMakeCurrent failed");
+  }
+
+  // Here rather than in ~Renderer, so that a constructor that throws halfway (a shader that does
+  // not compile, an incomplete framebuffer) frees what it made too. Names still 0 are ignored.
+  ~Impl() {
+    if (context == nullptr) return;
+    if (TryMakeCurrent()) {
+      glDeleteBuffers(static_cast<GLsizei>(vbo.size()), vbo.data());
+      glDeleteVertexArrays(1, &vao);
+      glDeleteRenderbuffers(3, color_rbo.data());
+      glDeleteRenderbuffers(1, &depth_rbo);
+      glDeleteFramebuffers(1, &fbo);
+      glDeleteProgram(program);
     }
+    OSMesaDestroyContext(context);
   }
 };
 
@@ -154,18 +170,7 @@ Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
   glDisable(GL_DITHER);
 }
 
-Renderer::~Renderer() {
-  if (impl_ && impl_->context != nullptr) {
-    impl_->MakeCurrent();
-    glDeleteBuffers(static_cast<GLsizei>(impl_->vbo.size()), impl_->vbo.data());
-    glDeleteVertexArrays(1, &impl_->vao);
-    glDeleteRenderbuffers(3, impl_->color_rbo.data());
-    glDeleteRenderbuffers(1, &impl_->depth_rbo);
-    glDeleteFramebuffers(1, &impl_->fbo);
-    glDeleteProgram(impl_->program);
-    OSMesaDestroyContext(impl_->context);
-  }
-}
+Renderer::~Renderer() = default;
 
 int Renderer::width() const { return impl_->width; }
 int Renderer::height() const { return impl_->height; }
