@@ -11,7 +11,7 @@ DEPS := build-essential cmake pkg-config \
         liboctomap-dev octomap-tools libpcl-dev pcl-tools libosmesa6-dev \
         libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
         libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-onnx \
-        liblzf-dev liblz4-dev libzstd-dev zlib1g-dev chromium fontconfig fonts-dejavu-core \
+        libpng-dev liblzf-dev liblz4-dev libzstd-dev zlib1g-dev chromium fontconfig fonts-dejavu-core \
         clang libclang-rt-14-dev
 
 .PHONY: all deps configure build test paper compat demo clean format tidy bench

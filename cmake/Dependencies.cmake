@@ -7,6 +7,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# libpng writes our PNGs (filter and level chosen for speed); OpenCV still decodes them.
+find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # LZF for PCD `DATA binary_compressed` (PCL's format); liblzf-dev ships target liblzf::liblzf.
