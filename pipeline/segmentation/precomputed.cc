@@ -1,5 +1,7 @@
 #include "pipeline/segmentation/precomputed.h"
 
+#include <array>
+
 #include "pipeline/core/error.h"
 
 namespace semexp::segmentation {
@@ -12,28 +14,39 @@ std::string Pixel(int x, int y) {
 // Stored probabilities are rounded per rank, so their sum may exceed 65535 by one unit per rank.
 constexpr int kSumTolerance = kTopK;
 
+// Per pixel: the condition first, the message (strings) only for a pixel that fails.
 void CheckTopk(const FrameSegmentation& f, const fs::path& dir, const std::string& ts,
                const LabelSet& labels) {
   const std::string class_file = TopkClassPath(dir, ts).string();
   const std::string prob_file = TopkProbPath(dir, ts).string();
   for (int y = 0; y < f.labels.height; ++y) {
     for (int x = 0; x < f.labels.width; ++x) {
-      Require(f.topk_class.at(x, y, 0) == f.labels.at(x, y), class_file, Pixel(x, y),
-              "rank 1 must equal the label image (" + std::to_string(f.labels.at(x, y)) + ")");
-      Require(f.labels.at(x, y) == 0 || f.topk_prob.at(x, y, 0) == f.confidence.at(x, y), prob_file,
-              Pixel(x, y), "rank 1 must equal the confidence image");
+      if (f.topk_class.at(x, y, 0) != f.labels.at(x, y)) {
+        throw Error(
+            class_file, Pixel(x, y),
+            "rank 1 must equal the label image (" + std::to_string(f.labels.at(x, y)) + ")");
+      }
+      if (f.labels.at(x, y) != 0 && f.topk_prob.at(x, y, 0) != f.confidence.at(x, y)) {
+        throw Error(prob_file, Pixel(x, y), "rank 1 must equal the confidence image");
+      }
       int sum = 0;
       for (int k = 0; k < kTopK; ++k) {
         const int cls = f.topk_class.at(x, y, k);
-        Require(cls == 0 || labels.Contains(cls - 1), class_file, Pixel(x, y),
-                "class id + 1 = " + std::to_string(cls) + " is not in label set " + labels.name());
+        if (cls != 0 && !labels.Contains(cls - 1)) {
+          throw Error(
+              class_file, Pixel(x, y),
+              "class id + 1 = " + std::to_string(cls) + " is not in label set " + labels.name());
+        }
         const int prob = f.topk_prob.at(x, y, k);
-        Require(k == 0 || prob <= f.topk_prob.at(x, y, k - 1), prob_file, Pixel(x, y),
-                "probabilities must not increase with rank");
+        if (k > 0 && prob > f.topk_prob.at(x, y, k - 1)) {
+          throw Error(prob_file, Pixel(x, y), "probabilities must not increase with rank");
+        }
         sum += prob;
       }
-      Require(sum <= 65535 + kSumTolerance, prob_file, Pixel(x, y),
-              "probabilities sum to " + std::to_string(sum / 65535.0) + " (> 1)");
+      if (sum > 65535 + kSumTolerance) {
+        throw Error(prob_file, Pixel(x, y),
+                    "probabilities sum to " + std::to_string(sum / 65535.0) + " (> 1)");
+      }
     }
   }
 }
@@ -41,12 +54,18 @@ void CheckTopk(const FrameSegmentation& f, const fs::path& dir, const std::strin
 }  // namespace
 
 void CheckLabelIds(const ImageU8& labels_plus_one, const fs::path& file, const LabelSet& labels) {
+  // One look-up per value, not per pixel; the message is built only for a pixel that fails.
+  std::array<bool, 256> valid{};
+  valid[0] = true;
+  for (int v = 1; v < 256; ++v) valid[static_cast<size_t>(v)] = labels.Contains(v - 1);
   for (int y = 0; y < labels_plus_one.height; ++y) {
     for (int x = 0; x < labels_plus_one.width; ++x) {
       const int v = labels_plus_one.at(x, y);
-      Require(v == 0 || labels.Contains(v - 1), file.string(), Pixel(x, y),
-              "class id + 1 = " + std::to_string(v) + " is not in label set " + labels.name() +
-                  " (1.." + std::to_string(labels.size()) + ", 0 = none)");
+      if (!valid[static_cast<size_t>(v)]) {
+        throw Error(file.string(), Pixel(x, y),
+                    "class id + 1 = " + std::to_string(v) + " is not in label set " +
+                        labels.name() + " (1.." + std::to_string(labels.size()) + ", 0 = none)");
+      }
     }
   }
 }

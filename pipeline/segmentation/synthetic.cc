@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -191,15 +192,18 @@ Ranked Rank(const NoiseModel& m, const std::vector<Partner>& partners, int true_
   const auto p2 = static_cast<float>(std::min(c, m.second_share * rest));
   const auto p3 = static_cast<float>(std::min(static_cast<double>(p2), m.third_share * rest));
   r.prob = {static_cast<float>(c), p2, p3};
-  // Ranks 2-3: the true class when confused, else the most plausible partners.
-  std::vector<int> alternatives;
-  if (confused >= 0) alternatives.push_back(true_cls);
+  // Ranks 2-3: the true class when confused, else the most plausible partners (a fixed array:
+  // this runs once per pixel).
+  std::array<int, kTopK - 1> alternatives{};
+  size_t n = 0;
+  if (confused >= 0) alternatives[n++] = true_cls;
   for (const Partner& p : partners) {
-    if (p.cls != confused) alternatives.push_back(p.cls);
+    if (n == alternatives.size()) break;
+    if (p.cls != confused) alternatives[n++] = p.cls;
   }
   r.cls[0] = confused >= 0 ? confused : true_cls;
   for (size_t k = 1; k < kTopK; ++k) {
-    if (k - 1 < alternatives.size()) {
+    if (k - 1 < n) {
       r.cls[k] = alternatives[k - 1];
     } else {
       r.prob[k] = 0;
