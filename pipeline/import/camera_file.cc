@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -12,6 +13,9 @@
 
 namespace semexp::import {
 namespace {
+
+// Integers (sizes, rows, cols) beyond this are no camera's, and would not fit an int.
+constexpr double kMaxInteger = 1 << 30;
 
 // fx, fy, cx, cy of a row-major 3×3 K; anything but a plain pinhole matrix is refused.
 void SetMatrix(PinholeCamera& camera, const std::vector<double>& k, const std::string& file,
@@ -37,9 +41,14 @@ void RequireNoDistortion(const std::vector<double>& d, const std::string& file,
 
 // --- OpenCV FileStorage (%YAML:1.0, !!opencv-matrix) ---
 
-std::vector<double> MatValues(const cv::FileNode& node) {
+std::vector<double> MatValues(const cv::FileNode& node, const std::string& file,
+                              const std::string& field) {
   cv::Mat m;
-  node >> m;
+  try {
+    node >> m;
+  } catch (const cv::Exception&) {  // e.g. rows × cols that do not match the data
+    throw Error(file, field, "expected an !!opencv-matrix (rows, cols, dt, data)");
+  }
   std::vector<double> values;
   if (m.empty()) return values;
   m.convertTo(m, CV_64F);
@@ -51,7 +60,7 @@ std::vector<double> MatValues(const cv::FileNode& node) {
 int IntOf(const cv::FileNode& node, const std::string& file, const std::string& field) {
   Require(!node.empty() && (node.isReal() || node.isInt()), file, field, "expected a number");
   const double v = node.real();
-  Require(v == std::floor(v), file, field, "expected an integer");
+  Require(v == std::floor(v) && std::abs(v) <= kMaxInteger, file, field, "expected an integer");
   return static_cast<int>(v);
 }
 
@@ -66,12 +75,14 @@ void ReadOpenCv(const fs::path& path, PinholeCamera& camera) {
   Require(fs_in.isOpened(), file, "", "not a readable OpenCV YAML file");
   const cv::FileNode root = fs_in.root();
   if (!root["camera_matrix"].empty()) {
-    SetMatrix(camera, MatValues(root["camera_matrix"]), file, "camera_matrix");
+    SetMatrix(camera, MatValues(root["camera_matrix"], file, "camera_matrix"), file,
+              "camera_matrix");
     camera.width = IntOf(root["image_width"], file, "image_width");
     camera.height = IntOf(root["image_height"], file, "image_height");
     if (!root["distortion_coefficients"].empty()) {
-      RequireNoDistortion(MatValues(root["distortion_coefficients"]), file,
-                          "distortion_coefficients");
+      RequireNoDistortion(
+          MatValues(root["distortion_coefficients"], file, "distortion_coefficients"), file,
+          "distortion_coefficients");
     }
     return;
   }
@@ -107,7 +118,7 @@ double Number(const YAML::Node& node, const std::string& file, const std::string
 
 int Integer(const YAML::Node& node, const std::string& file, const std::string& field) {
   const double v = Number(node, file, field);
-  Require(v == std::floor(v), file, field, "expected an integer");
+  Require(v == std::floor(v) && std::abs(v) <= kMaxInteger, file, field, "expected an integer");
   return static_cast<int>(v);
 }
 
@@ -121,9 +132,9 @@ std::vector<double> Data(const YAML::Node& matrix, const std::string& file,
     values.push_back(Number(data[i], file, field + ".data[" + std::to_string(i) + "]"));
   }
   if (matrix["rows"] && matrix["cols"]) {
-    const int n = Integer(matrix["rows"], file, field + ".rows") *
-                  Integer(matrix["cols"], file, field + ".cols");
-    Require(n == static_cast<int>(values.size()), file, field,
+    const int64_t n = int64_t{Integer(matrix["rows"], file, field + ".rows")} *
+                      Integer(matrix["cols"], file, field + ".cols");
+    Require(n == static_cast<int64_t>(values.size()), file, field,
             "rows × cols does not match the number of data values");
   }
   return values;

@@ -95,6 +95,23 @@ def listings():
     put("threedmatch", "identity", "\x01" "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n")
 
 
+def camera():
+    put("camera", "opencv.yml", "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+        "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+        "   data: [ 525., 0., 319.5, 0., 525., 239.5, 0., 0., 1. ]\n"
+        "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+        "   data: [ 0., 0., 0., 0., 0. ]\n")
+    put("camera", "orbslam.yaml", "%YAML:1.0\nCamera.fx: 517.3\nCamera.fy: 516.5\n"
+        "Camera.cx: 318.6\nCamera.cy: 255.3\nCamera.k1: 0.0\nCamera.k2: 0\n"
+        "Camera.width: 640\nCamera.height: 480\n")
+    put("camera", "ros.yaml", "image_width: 640\nimage_height: 480\ncamera_name: xtion\n"
+        "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [570.3, 0, 319.5, 0, 570.3, 239.5, 0, 0, 1]\n"
+        "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
+        "  data: [0, 0, 0, 0, 0]\n")
+    put("camera", "flight.yaml", FLIGHT_YAML)
+    put("camera", "block.yaml", "width: 4\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 2\ncy: 1.5\n")
+
+
 METADATA = """rosbag2_bagfile_information:
   version: 5
   storage_identifier: {storage}
@@ -371,7 +388,7 @@ def ot():
 def main():
     if os.path.isdir(ROOT):
         shutil.rmtree(ROOT)
-    for make in (flight, trajectory, world, listings, metadata, cdr, db3, mcap, pcd, ot):
+    for make in (flight, trajectory, world, listings, camera, metadata, cdr, db3, mcap, pcd, ot):
         make()
     total = 0
     for d, _, files in os.walk(ROOT):

@@ -121,5 +121,34 @@ TEST(CameraFile, RefusesDistortionSkewAndMissingFields) {
   EXPECT_NE(FieldOf(dir / "bad.yaml"), "no error");
 }
 
+// Sizes beyond int (UB in the cast), rows × cols beyond int, and an OpenCV matrix whose data does
+// not match rows × cols (cv::Exception from OpenCV): each one line naming the field.
+TEST(CameraFile, HugeIntegersAndMalformedMatricesNameTheField) {
+  TempDir dir;
+  std::string ros = kRos;
+  ros.replace(ros.find("image_width: 640"), 16, "image_width: 1e300");
+  WriteText(dir / "wide.yaml", ros);
+  EXPECT_EQ(FieldOf(dir / "wide.yaml"), "image_width");
+
+  ros = kRos;
+  ros.replace(ros.find("rows: 3"), 7, "rows: 1073741824");
+  ros.replace(ros.find("cols: 3"), 7, "cols: 1073741824");
+  WriteText(dir / "rows.yaml", ros);
+  EXPECT_EQ(FieldOf(dir / "rows.yaml"), "camera_matrix");
+
+  std::string cv = kOpenCv;
+  cv.replace(cv.find("image_height: 240"), 17, "image_height: 3e9");
+  WriteText(dir / "tall.yaml", cv);
+  EXPECT_EQ(FieldOf(dir / "tall.yaml"), "image_height");
+
+  cv = kOpenCv;
+  cv.replace(cv.find("   cols: 3"), 10, "   cols: 4");
+  WriteText(dir / "cvshape.yaml", cv);
+  EXPECT_EQ(FieldOf(dir / "cvshape.yaml"), "camera_matrix");
+
+  WriteText(dir / "block.yaml", "width: 4e12\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 2\ncy: 1.5\n");
+  EXPECT_EQ(FieldOf(dir / "block.yaml"), "width");
+}
+
 }  // namespace
 }  // namespace semexp::import
