@@ -6,7 +6,7 @@ WERROR    ?= 0
 BIN       := $(BUILD)/bin
 
 # Every Debian package the project needs (build, tests, figures). Keep in sync with README.
-DEPS := build-essential cmake pkg-config \
+DEPS := build-essential cmake ninja-build pkg-config \
         libeigen3-dev libopencv-dev libsqlite3-dev sqlite3 libssl-dev \
         liboctomap-dev octomap-tools libpcl-dev pcl-tools libosmesa6-dev \
         libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
@@ -54,10 +54,11 @@ ASAN_ENV   := ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:exitcode=23 \
 # ctest writes reports to files; the build's test discovery prints them.
 ASAN_LOGGED := $(subst exitcode=23,exitcode=23:log_path=$(ASAN_LOGS)/report,$(ASAN_ENV))
 .PHONY: test-asan
+# -g1 (line tables: reports name file and line) compiles faster than -g; Ninja keeps both cores busy.
 test-asan: deps
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_C_COMPILER=gcc -DCMAKE_CXX_COMPILER=g++ \
-	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
-	  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DSEMEXP_SANITIZE=ON
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_C_COMPILER=gcc -DCMAKE_CXX_COMPILER=g++ \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+	  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DSEMEXP_SANITIZE=ON
 	$(ASAN_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@rm -rf $(ASAN_LOGS) && mkdir -p $(ASAN_LOGS)
 	@status=0; $(ASAN_LOGGED) ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) || status=1; \

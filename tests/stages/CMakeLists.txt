@@ -16,11 +16,17 @@ set(SEMEXP_STAGE_TEST_LIBS_metrics semexp_world)
 set(SEMEXP_STAGE_TEST_LIBS_audit semexp_cloud)
 # Bad input across every stage writes a float TIFF (NaN depth) with OpenCV.
 set(SEMEXP_STAGE_TEST_LIBS_bad_input opencv_core opencv_imgcodecs)
+# The long ones first in a fresh build (120-iteration explorations, 60 bad inputs, Chromium).
+set(SEMEXP_STAGE_TEST_COST_explore 100)
+set(SEMEXP_STAGE_TEST_COST_bad_input 60)
+set(SEMEXP_STAGE_TEST_COST_report 40)
+set(SEMEXP_STAGE_TEST_COST_kill 30)
 foreach(stage simulate segment annotate fuse explore replay metrics render report
     experiment import audit bad_input kill)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_test.cc)
     semexp_test(test_stage_${stage} SOURCES ${stage}_test.cc
-                LIBS semexp_db semexp_io ${SEMEXP_STAGE_TEST_LIBS_${stage}})
+                LIBS semexp_db semexp_io ${SEMEXP_STAGE_TEST_LIBS_${stage}}
+                COST ${SEMEXP_STAGE_TEST_COST_${stage}})
     target_include_directories(test_stage_${stage} PRIVATE ${PROJECT_SOURCE_DIR})
     target_include_directories(test_stage_${stage} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     add_dependencies(test_stage_${stage} ${stage_exes})
