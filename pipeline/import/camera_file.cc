@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -39,73 +38,7 @@ void RequireNoDistortion(const std::vector<double>& d, const std::string& file,
   }
 }
 
-// --- OpenCV FileStorage (%YAML:1.0, !!opencv-matrix) ---
-
-std::vector<double> MatValues(const cv::FileNode& node, const std::string& file,
-                              const std::string& field) {
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception&) {  // e.g. rows × cols that do not match the data
-    throw Error(file, field, "expected an !!opencv-matrix (rows, cols, dt, data)");
-  }
-  std::vector<double> values;
-  if (m.empty()) return values;
-  m.convertTo(m, CV_64F);
-  m = m.reshape(1, 1);
-  values.assign(m.begin<double>(), m.end<double>());
-  return values;
-}
-
-int IntOf(const cv::FileNode& node, const std::string& file, const std::string& field) {
-  Require(!node.empty() && (node.isReal() || node.isInt()), file, field, "expected a number");
-  const double v = node.real();
-  Require(v == std::floor(v) && std::abs(v) <= kMaxInteger, file, field, "expected an integer");
-  return static_cast<int>(v);
-}
-
-void ReadOpenCv(const fs::path& path, PinholeCamera& camera) {
-  const std::string file = path.string();
-  cv::FileStorage fs_in;
-  try {
-    fs_in.open(file, cv::FileStorage::READ);
-  } catch (const cv::Exception&) {
-    throw Error(file, "", "not a readable OpenCV YAML file");
-  }
-  Require(fs_in.isOpened(), file, "", "not a readable OpenCV YAML file");
-  const cv::FileNode root = fs_in.root();
-  if (!root["camera_matrix"].empty()) {
-    SetMatrix(camera, MatValues(root["camera_matrix"], file, "camera_matrix"), file,
-              "camera_matrix");
-    camera.width = IntOf(root["image_width"], file, "image_width");
-    camera.height = IntOf(root["image_height"], file, "image_height");
-    if (!root["distortion_coefficients"].empty()) {
-      RequireNoDistortion(
-          MatValues(root["distortion_coefficients"], file, "distortion_coefficients"), file,
-          "distortion_coefficients");
-    }
-    return;
-  }
-  // ORB-SLAM / slambook settings files: scalar Camera.* keys.
-  Require(!root["Camera.fx"].empty(), file, "camera_matrix",
-          "expected camera_matrix (OpenCV) or Camera.fx (ORB-SLAM style)");
-  auto real = [&](const char* key) {
-    const cv::FileNode n = root[key];
-    Require(!n.empty() && (n.isReal() || n.isInt()), file, key, "expected a number");
-    return n.real();
-  };
-  camera.fx = real("Camera.fx");
-  camera.fy = real("Camera.fy");
-  camera.cx = real("Camera.cx");
-  camera.cy = real("Camera.cy");
-  camera.width = IntOf(root["Camera.width"], file, "Camera.width");
-  camera.height = IntOf(root["Camera.height"], file, "Camera.height");
-  for (const char* key : {"Camera.k1", "Camera.k2", "Camera.p1", "Camera.p2", "Camera.k3"}) {
-    if (!root[key].empty()) RequireNoDistortion({real(key)}, file, key);
-  }
-}
-
-// --- yaml-cpp: ROS calibration and flight.yaml ---
+// --- every kind, parsed by yaml-cpp ---
 
 double Number(const YAML::Node& node, const std::string& file, const std::string& field) {
   Require(node && node.IsScalar(), file, field, "expected a number");
@@ -140,16 +73,36 @@ std::vector<double> Data(const YAML::Node& matrix, const std::string& file,
   return values;
 }
 
-void ReadYaml(const fs::path& path, PinholeCamera& camera) {
-  const std::string file = path.string();
+// ORB-SLAM / slambook settings files (OpenCV FileStorage): scalar Camera.* keys.
+void ReadOrbSlam(const YAML::Node& root, const std::string& file, PinholeCamera& camera) {
+  camera.fx = Number(root["Camera.fx"], file, "Camera.fx");
+  camera.fy = Number(root["Camera.fy"], file, "Camera.fy");
+  camera.cx = Number(root["Camera.cx"], file, "Camera.cx");
+  camera.cy = Number(root["Camera.cy"], file, "Camera.cy");
+  camera.width = Integer(root["Camera.width"], file, "Camera.width");
+  camera.height = Integer(root["Camera.height"], file, "Camera.height");
+  for (const char* key : {"Camera.k1", "Camera.k2", "Camera.p1", "Camera.p2", "Camera.k3"}) {
+    if (root[key]) RequireNoDistortion({Number(root[key], file, key)}, file, key);
+  }
+}
+
+void ReadYaml(const std::string& text, const std::string& file, bool opencv,
+              PinholeCamera& camera) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(file, "line " + std::to_string(e.mark.line + 1), "not valid YAML");
   }
   Require(root.IsMap(), file, "", "expected a YAML mapping");
-  if (root["camera_matrix"]) {  // ROS camera_calibration_parsers
+  if (opencv && !root["camera_matrix"]) {
+    Require(static_cast<bool>(root["Camera.fx"]), file, "camera_matrix",
+            "expected camera_matrix (OpenCV) or Camera.fx (ORB-SLAM style)");
+    ReadOrbSlam(root, file, camera);
+    return;
+  }
+  // ROS camera_calibration_parsers, or OpenCV's !!opencv-matrix {rows, cols, dt, data}.
+  if (root["camera_matrix"]) {
     SetMatrix(camera, Data(root["camera_matrix"], file, "camera_matrix"), file, "camera_matrix");
     camera.width = Integer(root["image_width"], file, "image_width");
     camera.height = Integer(root["image_height"], file, "image_height");
@@ -176,11 +129,18 @@ void ReadYaml(const fs::path& path, PinholeCamera& camera) {
 PinholeCamera ReadCameraFile(const fs::path& path, PinholeCamera base) {
   Require(fs::is_regular_file(path), path.string(), "", "file not found");
   const std::string text = ReadFile(path);
-  // yaml-cpp rejects OpenCV's "%YAML:1.0" directive and !!opencv-matrix tags.
-  if (text.rfind("%YAML:", 0) == 0) {
-    ReadOpenCv(path, base);
+  // OpenCV FileStorage files are YAML but for their first line, "%YAML:1.0", which yaml-cpp
+  // refuses as a directive; without it yaml-cpp reads them (!!opencv-matrix is a tag like any
+  // other). OpenCV's own reader is not used: under fuzzing it threw std::length_error, and
+  // allocated whatever rows × cols claimed (tests/fuzz/regressions/camera).
+  const bool opencv = text.rfind("%YAML:", 0) == 0;
+  if (opencv) {
+    const size_t eol = text.find('\n');
+    // Keep the line break so that YAML errors name the file's own line numbers.
+    ReadYaml(eol == std::string::npos ? std::string() : text.substr(eol), path.string(), true,
+             base);
   } else {
-    ReadYaml(path, base);
+    ReadYaml(text, path.string(), false, base);
   }
   base.Check(path.string());
   return base;

@@ -148,6 +148,25 @@ TEST(CameraFile, HugeIntegersAndMalformedMatricesNameTheField) {
 
   WriteText(dir / "block.yaml", "width: 4e12\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 2\ncy: 1.5\n");
   EXPECT_EQ(FieldOf(dir / "block.yaml"), "width");
+
+  // tests/fuzz/regressions/camera, found while OpenCV's FileStorage read these files: a document
+  // that is not a mapping (cv::Exception from operator[]), a parse that threw std::length_error,
+  // and a matrix whose cols claimed billions (allocated and cleared). yaml-cpp reads them now.
+  WriteText(dir / "scalar.yml", "%YAML:1.0\n--f-");
+  EXPECT_EQ(FieldOf(dir / "scalar.yml"), "");
+  WriteText(dir / "list.yml", "%YAML:1.0\n- 1\n- 2\n");
+  EXPECT_EQ(FieldOf(dir / "list.yml"), "");
+  WriteText(dir / "length.yml",
+            "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+            "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d \n"
+            "dat a : [ 525., 0., 319.5, 0., 525., 239.5, 0., 0., 1. ]\n"
+            "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   : 1\n"
+            "   cols: 5\n   dt: ., 0., 0., 0. ]\n");
+  EXPECT_EQ(FieldOf(dir / "length.yml"), "camera_matrix.data");
+  cv = kOpenCv;
+  cv.replace(cv.find("   rows: 1"), 10, "   rows: 1073741824");
+  WriteText(dir / "claims.yml", cv);
+  EXPECT_EQ(FieldOf(dir / "claims.yml"), "distortion_coefficients");
 }
 
 }  // namespace
