@@ -98,6 +98,8 @@ void ExploreOptions::Check() {
     throw UsageError("--clip-far", "expected 0 < clip-near < clip-far <= 13.1");
   }
   if (!(frame_period > 0)) throw UsageError("--frame-period", "expected > 0");
+  if (threads < 1 || threads > 64) throw UsageError("--threads", "expected 1 to 64");
+  integrator.threads = threads;
   map::ApplyFusionAndCompat(fusion, compat, integrator);
   utility_params.seed_code = compat == "seed-code";  // the authors' utilities too
   view.Check();
@@ -150,6 +152,18 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--noise-model", o.noise_model,
                  "Synthetic segmentation noise model (default data/segmentation/synthetic.yaml)");
   cli.add_option("--frame-period", o.frame_period, "Seconds between frames");
+  cli.add_option("--threads", o.threads,
+                 "Threads for fusion and gain evaluation (results identical for any count)");
+}
+
+Rrt::GainBatch UtilityGains(const Visibility& visibility, Utility utility,
+                            const UtilityParams& params, double resolution) {
+  return [&visibility, utility, &params, resolution](const std::vector<View>& views,
+                                                     std::vector<double>& gains) {
+    visibility.ForEachVisible(views, [&](size_t i, const VisibleSet& visible) {
+      gains[i] = Gain(utility, visible, params, resolution);
+    });
+  };
 }
 
 void Explore(ExploreOptions options, app::StageContext& ctx) {
@@ -226,14 +240,11 @@ void Explore(ExploreOptions options, app::StageContext& ctx) {
   for (int it = 1; it <= options.iterations; ++it) {
     std::mt19937_64 rng(StreamSeed(options.seed, static_cast<uint64_t>(it)));
     const auto start = std::chrono::steady_clock::now();
-    const Visibility visibility(tree, world.bounds, options.view, evaluator);
-    const double res = tree.getResolution();
-    const Plan plan = rrt.Grow(
-        current, reseed,
-        [&](const View& v) {
-          return Gain(utility, visibility.Visible(v), options.utility_params, res);
-        },
-        options.utility_params, rng);
+    const Visibility visibility(tree, world.bounds, options.view, evaluator, {}, options.threads);
+    const Plan plan =
+        rrt.Grow(current, reseed,
+                 UtilityGains(visibility, utility, options.utility_params, tree.getResolution()),
+                 options.utility_params, rng);
     const double plan_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!plan.found || plan.branch.size() < 2) {

@@ -7,6 +7,7 @@
 #include "pipeline/planner/rrt.h"
 #include "pipeline/planner/utility.h"
 #include "pipeline/planner/view.h"
+#include "pipeline/planner/visibility.h"
 
 namespace CLI {
 class App;
@@ -42,6 +43,7 @@ struct ExploreOptions {
   uint64_t segment_seed = 1;  // semexp-segment --seed that reproduces the loop
   std::string noise_model;    // empty = data/segmentation/synthetic.yaml
   double frame_period = 0.2;  // seconds between frames (5 Hz)
+  int threads = 2;            // fusion and gain threads; flight, map and log identical for any
 
   void Check();  // resolves fusion/compat into the sub-options; throws UsageError
 };
@@ -49,6 +51,10 @@ struct ExploreOptions {
 // Adds every explore option to `cli` (shared by semexp-explore and semexp-replay, which re-reads
 // the options a run recorded).
 void AddExploreOptions(CLI::App& cli, ExploreOptions& options);
+
+// `utility`'s gain of each view, the views spread over `visibility`'s threads (explore, replay).
+Rrt::GainBatch UtilityGains(const Visibility& visibility, Utility utility,
+                            const UtilityParams& params, double resolution);
 
 // The closed loop: take-off turn, then plan → move → render → segment → annotate → fuse per
 // iteration. Writes RUN/flight, RUN/map/explore_final.ot and run.db iterations/candidates.

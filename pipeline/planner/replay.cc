@@ -93,12 +93,25 @@ void ScoreCandidates(db::Database& database, int iteration, const Visibility& vi
     c.view.yaw = q.Double(5);
     nodes.push_back(c);
   }
+  // Every candidate's gains at once (spread over the visibility's threads), then the branches.
+  std::vector<std::array<double, kNumUtilities>> gains(nodes.size());
+  std::vector<size_t> evaluated;  // the root (parent < 0) has no gain
+  std::vector<View> wanted;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes[i].parent < 0) continue;
+    evaluated.push_back(i);
+    wanted.push_back(nodes[i].view);
+  }
+  visibility.ForEachVisible(wanted, [&](size_t k, const VisibleSet& visible) {
+    gains[evaluated[k]] = AllGains(visible, params, res);
+  });
   // Nodes are stored in creation order, so a parent always precedes its children.
-  for (Candidate& c : nodes) {
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    Candidate& c = nodes[i];
     if (c.parent < 0) continue;
     const Candidate& p = nodes[static_cast<size_t>(c.parent)];
     c.path_length = p.path_length + (c.view.position_W - p.view.position_W).norm();
-    c.gain = AllGains(visibility.Visible(c.view), params, res);
+    c.gain = gains[i];
     for (int u = 0; u < kNumUtilities; ++u) {
       c.branch[static_cast<size_t>(u)] =
           p.branch[static_cast<size_t>(u)] +
@@ -177,17 +190,14 @@ void Replay(const ReplayOptions& options, app::StageContext& ctx) {
       ctx.run->AddArtifact(db::Role::kIn, path);
       ++next_frame;
     }
-    const Visibility visibility(tree, world.bounds, explore.view, evaluator);
+    const Visibility visibility(tree, world.bounds, explore.view, evaluator, {}, explore.threads);
     if (options.mode == "counterfactual") {
       ScoreCandidates(*ctx.db, r.iteration, visibility, explore.utility_params, res, scores);
     } else {
       std::mt19937_64 rng(StreamSeed(explore.seed, static_cast<uint64_t>(r.iteration)));
-      const Plan plan = rrt.Grow(
-          current, reseed,
-          [&](const View& v) {
-            return Gain(utility, visibility.Visible(v), explore.utility_params, res);
-          },
-          explore.utility_params, rng);
+      const Plan plan =
+          rrt.Grow(current, reseed, UtilityGains(visibility, utility, explore.utility_params, res),
+                   explore.utility_params, rng);
       const std::string where = "iteration " + std::to_string(r.iteration);
       Require(plan.found && plan.branch.size() >= 2, (ctx.run_dir / "run.db").string(), where,
               "replay found no view with gain; the run flew one");

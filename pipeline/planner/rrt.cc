@@ -66,10 +66,40 @@ bool Rrt::EdgeFree(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
 Plan Rrt::Grow(const View& root, const std::vector<View>& reseed,
                const std::function<double(const View&)>& gain, const UtilityParams& params,
                std::mt19937_64& rng) const {
+  const GainBatch one_by_one = [&](const std::vector<View>& views, std::vector<double>& gains) {
+    for (size_t i = 0; i < views.size(); ++i) gains[i] = gain(views[i]);
+  };
+  return Grow(root, reseed, one_by_one, params, rng);
+}
+
+Plan Rrt::Grow(const View& root, const std::vector<View>& reseed, const GainBatch& gains,
+               const UtilityParams& params, std::mt19937_64& rng) const {
   Plan plan;
   plan.nodes.push_back({root, -1, 0, 0, 0, false});
   const Eigen::Vector3d vehicle = root.position_W;
   double best_gain = 0;
+  size_t pending = 1;  // nodes[pending..] have no gain yet
+  std::vector<View> views;
+  std::vector<double> values;
+  // Gains of the pending nodes, then their branch gains in node order (a parent comes first).
+  auto evaluate = [&] {
+    if (pending == plan.nodes.size()) return;
+    views.clear();
+    for (size_t i = pending; i < plan.nodes.size(); ++i) views.push_back(plan.nodes[i].view);
+    values.assign(views.size(), 0.0);
+    gains(views, values);
+    for (size_t i = pending; i < plan.nodes.size(); ++i) {
+      TreeNode& node = plan.nodes[i];
+      node.gain = values[i - pending];
+      node.branch_gain = plan.nodes[static_cast<size_t>(node.parent)].branch_gain +
+                         DiscountedGain(node.gain, node.path_length, params);
+      if (node.branch_gain > best_gain) {
+        best_gain = node.branch_gain;
+        plan.best = static_cast<int>(i);
+      }
+    }
+    pending = plan.nodes.size();
+  };
   auto add = [&](const View& view, int parent, bool reseeded) {
     TreeNode node;
     node.view = view;
@@ -77,13 +107,7 @@ Plan Rrt::Grow(const View& root, const std::vector<View>& reseed,
     node.reseeded = reseeded;
     const TreeNode& p = plan.nodes[static_cast<size_t>(parent)];
     node.path_length = p.path_length + (view.position_W - p.view.position_W).norm();
-    node.gain = gain(view);
-    node.branch_gain = p.branch_gain + DiscountedGain(node.gain, node.path_length, params);
     plan.nodes.push_back(node);
-    if (node.branch_gain > best_gain) {
-      best_gain = node.branch_gain;
-      plan.best = static_cast<int>(plan.nodes.size()) - 1;
-    }
   };
   // The rest of the previous best branch, while it is still collision-free.
   int parent = 0;
@@ -95,8 +119,13 @@ Plan Rrt::Grow(const View& root, const std::vector<View>& reseed,
   }
 
   const Eigen::Vector3d size = bounds_W_.max - bounds_W_.min;
-  while (static_cast<int>(plan.nodes.size()) - 1 < options_.min_nodes || best_gain <= 0) {
-    if (static_cast<int>(plan.nodes.size()) - 1 >= options_.max_nodes) break;
+  while (true) {
+    const int grown = static_cast<int>(plan.nodes.size()) - 1;
+    if (grown >= options_.min_nodes) {
+      evaluate();  // the stopping rule needs every gain so far
+      if (best_gain > 0) break;
+    }
+    if (grown >= options_.max_nodes) break;
     if (plan.samples >= options_.max_samples) break;
     ++plan.samples;
     const Eigen::Vector3d sample(bounds_W_.min.x() + Uniform01(rng) * size.x(),
@@ -119,6 +148,7 @@ Plan Rrt::Grow(const View& root, const std::vector<View>& reseed,
     if (d < 1e-9 || !EdgeFree(from, to, vehicle)) continue;
     add({to, yaw}, nearest, false);
   }
+  evaluate();  // nodes grown before a limit stopped the loop
   plan.found = best_gain > 0;
   for (int i = plan.best; i >= 0; i = plan.nodes[static_cast<size_t>(i)].parent) {
     plan.branch.insert(plan.branch.begin(), i);

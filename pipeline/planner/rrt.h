@@ -55,8 +55,17 @@ class Rrt {
  public:
   Rrt(const map::SemanticOcTree& tree, const world::Aabb& bounds_W, const PlannerOptions& options);
 
-  // `gain` evaluates a view's utility; `reseed` are the previous plan's best-branch views after
-  // the one flown to (they re-enter the tree as a chain from the root while their edges stay free).
+  // Sets gains[i] to the utility of views[i] (gains has views.size() elements).
+  using GainBatch = std::function<void(const std::vector<View>& views, std::vector<double>& gains)>;
+
+  // `gains` evaluates views' utilities; `reseed` are the previous plan's best-branch views after
+  // the one flown to (they re-enter the tree as a chain from the root while their edges stay
+  // free). Gains are asked for in batches (the first min_nodes nodes at once, then one node at a
+  // time while none has gain): they neither steer the sampling nor draw from `rng`, so the plan
+  // is the one a node-by-node evaluation gives.
+  Plan Grow(const View& root, const std::vector<View>& reseed, const GainBatch& gains,
+            const UtilityParams& params, std::mt19937_64& rng) const;
+  // The same, one view at a time.
   Plan Grow(const View& root, const std::vector<View>& reseed,
             const std::function<double(const View&)>& gain, const UtilityParams& params,
             std::mt19937_64& rng) const;

@@ -1,5 +1,10 @@
 #include "pipeline/planner/visibility.h"
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+
 #include "pipeline/core/error.h"
 #include "pipeline/planner/exhaustive.h"
 
@@ -24,18 +29,74 @@ const char* EvaluatorName(Evaluator evaluator) {
   return evaluator == Evaluator::kRaycast ? "raycast" : "exhaustive";
 }
 
+namespace {
+
+// Runs body(t) for t = 0..n-1, t > 0 on threads of their own; rethrows the first exception.
+void RunOnThreads(int n, const std::function<void(int)>& body) {
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(n));
+  std::vector<std::thread> workers;
+  for (int t = 1; t < n; ++t) {
+    workers.emplace_back([&, t] {
+      try {
+        body(t);
+      } catch (...) {
+        errors[static_cast<size_t>(t)] = std::current_exception();
+      }
+    });
+  }
+  try {
+    body(0);
+  } catch (...) {
+    errors[0] = std::current_exception();
+  }
+  for (std::thread& w : workers) w.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+}  // namespace
+
 Visibility::Visibility(const map::SemanticOcTree& tree, const world::Aabb& bounds_W,
-                       const ViewModel& model, Evaluator evaluator, const RaycastOptions& raycast)
-    : tree_(tree), bounds_W_(bounds_W), model_(model), evaluator_(evaluator) {
+                       const ViewModel& model, Evaluator evaluator, const RaycastOptions& raycast,
+                       int threads)
+    : tree_(tree),
+      bounds_W_(bounds_W),
+      model_(model),
+      evaluator_(evaluator),
+      threads_(std::max(1, threads)) {
   model.Check();
   if (evaluator == Evaluator::kRaycast) {
-    raycast_ = std::make_unique<RaycastEvaluator>(tree, bounds_W, model, raycast);
+    // Each thread's evaluator has its own dense copy and scratch; building them concurrently
+    // only reads the tree.
+    raycast_.resize(static_cast<size_t>(threads_));
+    RunOnThreads(threads_, [&](int t) {
+      raycast_[static_cast<size_t>(t)] =
+          std::make_unique<RaycastEvaluator>(tree, bounds_W, model, raycast);
+    });
   }
 }
 
 VisibleSet Visibility::Visible(const View& view) const {
-  if (raycast_) return raycast_->Visible(view);
+  if (!raycast_.empty()) return raycast_.front()->Visible(view);
   return VisibleExhaustive(tree_, bounds_W_, model_, view);
+}
+
+void Visibility::ForEachVisible(const std::vector<View>& views,
+                                const std::function<void(size_t, const VisibleSet&)>& fn) const {
+  const int n = std::min(threads_, static_cast<int>(views.size()));
+  std::atomic<size_t> next{0};  // views are taken in turn: which thread does one changes nothing
+  RunOnThreads(std::max(1, n), [&](int t) {
+    VisibleSet visible;
+    for (size_t i = next++; i < views.size(); i = next++) {
+      if (raycast_.empty()) {
+        visible = VisibleExhaustive(tree_, bounds_W_, model_, views[i]);
+      } else {
+        raycast_[static_cast<size_t>(t)]->Visible(views[i], visible);
+      }
+      fn(i, visible);
+    }
+  });
 }
 
 }  // namespace semexp::planner

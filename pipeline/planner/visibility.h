@@ -1,8 +1,10 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "pipeline/map/semantic_octree.h"
 #include "pipeline/planner/raycast.h"
@@ -20,21 +22,29 @@ Evaluator EvaluatorFromName(const std::string& name);
 const char* EvaluatorName(Evaluator evaluator);
 
 // Either gain evaluator behind one call, built once per planning iteration (the map and the box
-// must outlive it and not change while it is used). Not thread-safe (see RaycastEvaluator).
+// must outlive it and not change while it is used). With `threads` > 1 the raycast evaluator is
+// built once per thread (in parallel) and ForEachVisible spreads views over the threads; every
+// set equals the one Visible gives. The calls themselves are not thread-safe.
 class Visibility {
  public:
   Visibility(const map::SemanticOcTree& tree, const world::Aabb& bounds_W, const ViewModel& model,
-             Evaluator evaluator, const RaycastOptions& raycast = {});
+             Evaluator evaluator, const RaycastOptions& raycast = {}, int threads = 1);
 
   VisibleSet Visible(const View& view) const;
+  // Calls fn(i, visible set of views[i]) once per view, concurrently from up to `threads` threads
+  // (fn must allow that for different i, e.g. by writing only slot i of a result).
+  void ForEachVisible(const std::vector<View>& views,
+                      const std::function<void(size_t, const VisibleSet&)>& fn) const;
   Evaluator evaluator() const { return evaluator_; }
+  int threads() const { return threads_; }
 
  private:
   const map::SemanticOcTree& tree_;
   world::Aabb bounds_W_;
   ViewModel model_;
   Evaluator evaluator_;
-  std::unique_ptr<RaycastEvaluator> raycast_;  // only for kRaycast
+  int threads_;
+  std::vector<std::unique_ptr<RaycastEvaluator>> raycast_;  // kRaycast: one per thread
 };
 
 }  // namespace semexp::planner

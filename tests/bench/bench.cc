@@ -432,7 +432,8 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
   map::Integrator integrator(tree, explore.integrator);
   const double res = tree.getResolution();
 
-  std::vector<double> t_fast, t_slow;
+  std::vector<double> t_fast, t_fast1, t_slow;  // raycast on explore.threads and on 1 thread
+  bool threads_identical = true;
   std::vector<double> t_build;  // raycast: building the evaluator's dense copy of the map
   int sets = 0, agree = 0, agree_all = 0, candidates = 0;
   size_t next_frame = 0;
@@ -457,22 +458,30 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
     }
     if (nodes.size() < 2) continue;
 
-    // Best node per utility by branch gain, as the planner and counterfactual replay pick it.
-    auto best_views = [&](planner::Evaluator evaluator, double& seconds) {
+    // Best node per utility by branch gain, as the planner and counterfactual replay pick it:
+    // every candidate's gains in one batch over `threads` threads, then the branches.
+    auto best_views = [&](planner::Evaluator evaluator, int threads, double& seconds) {
       const auto t0 = Clock::now();
-      const planner::Visibility visibility(tree, in.world.bounds, explore.view, evaluator);
-      if (evaluator == planner::Evaluator::kRaycast) t_build.push_back(Seconds(t0, Clock::now()));
+      const planner::Visibility visibility(tree, in.world.bounds, explore.view, evaluator, {},
+                                           threads);
+      if (evaluator == planner::Evaluator::kRaycast && threads == explore.threads) {
+        t_build.push_back(Seconds(t0, Clock::now()));
+      }
+      std::vector<planner::View> views;  // the candidates (node 0, the root, has no gain)
+      for (size_t i = 1; i < nodes.size(); ++i) views.push_back(nodes[i].view);
+      std::vector<std::array<double, planner::kNumUtilities>> gains(nodes.size());
+      visibility.ForEachVisible(views, [&](size_t k, const planner::VisibleSet& visible) {
+        gains[k + 1] = planner::AllGains(visible, explore.utility_params, res);
+      });
       std::vector<std::array<double, planner::kNumUtilities>> branch(nodes.size());
       std::vector<double> length(nodes.size(), 0);
       for (size_t i = 0; i < nodes.size(); ++i) {
         if (nodes[i].parent < 0) continue;
         const auto p = static_cast<size_t>(nodes[i].parent);
         length[i] = length[p] + (nodes[i].view.position_W - nodes[p].view.position_W).norm();
-        const auto gain =
-            planner::AllGains(visibility.Visible(nodes[i].view), explore.utility_params, res);
-        for (size_t u = 0; u < gain.size(); ++u) {
-          branch[i][u] =
-              branch[p][u] + planner::DiscountedGain(gain[u], length[i], explore.utility_params);
+        for (size_t u = 0; u < gains[i].size(); ++u) {
+          branch[i][u] = branch[p][u] +
+                         planner::DiscountedGain(gains[i][u], length[i], explore.utility_params);
         }
       }
       seconds = Seconds(t0, Clock::now());
@@ -484,11 +493,14 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
       }
       return best;
     };
-    double fast_s = 0, slow_s = 0;
-    const auto fast = best_views(planner::Evaluator::kRaycast, fast_s);
-    const auto slow = best_views(planner::Evaluator::kExhaustive, slow_s);
+    double fast_s = 0, fast1_s = 0, slow_s = 0;
+    const auto fast = best_views(planner::Evaluator::kRaycast, explore.threads, fast_s);
+    const auto fast1 = best_views(planner::Evaluator::kRaycast, 1, fast1_s);
+    const auto slow = best_views(planner::Evaluator::kExhaustive, 1, slow_s);
     t_fast.push_back(fast_s);
+    t_fast1.push_back(fast1_s);
     t_slow.push_back(slow_s);
+    threads_identical = threads_identical && fast == fast1;
     ++sets;
     candidates += static_cast<int>(nodes.size()) - 1;
     const auto u = static_cast<size_t>(utility);
@@ -510,7 +522,11 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
   g["candidate_sets"] = sets;
   g["candidates"] = candidates;
   g["every_nth_iteration"] = every;
+  g["threads"] = explore.threads;
+  g["speedup_1_thread"] = Median(t_slow) / Median(t_fast1);
+  g["threads_identical"] = threads_identical;
   g["raycast_median_s_per_set"] = Median(t_fast);
+  g["raycast_1_thread_median_s_per_set"] = Median(t_fast1);
   g["raycast_build_share"] = Sum(t_build) / Sum(t_fast);
   g["exhaustive_median_s_per_set"] = Median(t_slow);
   g["raycast_ms_per_candidate"] = 1e3 * Sum(t_fast) / std::max(1, candidates);
@@ -643,7 +659,10 @@ void WriteMarkdown(const json& j, const fs::path& path) {
      << " candidate sets (iteration step " << g["every_nth_iteration"] << "), " << g["candidates"]
      << " candidates; raycast " << Fmt(g["raycast_ms_per_candidate"])
      << " ms/candidate, exhaustive " << Fmt(g["exhaustive_ms_per_candidate"])
-     << " ms/candidate; agreement over all seven "
+     << " ms/candidate (raycast on " << g["threads"] << " threads; 1 thread "
+     << Fmt(g["speedup_1_thread"])
+     << "x, same decisions: " << (g["threads_identical"].get<bool>() ? "yes" : "NO")
+     << "); agreement over all seven "
      << "utilities " << Fmt(j["gain_decision_agreement"]["all_utilities"]) << ". Memory: semexp "
      << Fmt(m["semexp_bytes_per_known_voxel"]) << " B, stock "
      << Fmt(m["stock_bytes_per_known_voxel"]) << " B per known voxel (memoryUsage()); malloc "
