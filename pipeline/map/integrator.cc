@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/parallel.h"
 #include "pipeline/map/fusion.h"
 
 namespace semexp::map {
@@ -201,16 +201,11 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
   const size_t n = cloud.points.size();
   end_cell_.resize(n);
   const size_t parts = free_.size() + 1;
-  {
-    std::vector<std::jthread> workers;
-    for (size_t t = 1; t < parts; ++t) {
-      workers.emplace_back([&, t] {
-        TraceRange(cloud, origin, origin_key, n * t / parts, n * (t + 1) / parts,
-                   free_[t - 1].data(), scratch_[t]);
-      });
-    }
-    TraceRange(cloud, origin, origin_key, 0, n / parts, state_.data(), scratch_[0]);
-  }
+  RunInParallel(static_cast<int>(parts), [&](int part) {
+    const auto t = static_cast<size_t>(part);
+    TraceRange(cloud, origin, origin_key, n * t / parts, n * (t + 1) / parts,
+               t == 0 ? state_.data() : free_[t - 1].data(), scratch_[t]);
+  });
   for (const auto& grid : free_) {
     for (size_t c = 0; c < grid.size(); ++c) state_[c] |= grid[c];
   }

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <thread>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/parallel.h"
 #include "pipeline/planner/exhaustive.h"
 
 namespace semexp::planner {
@@ -29,34 +28,6 @@ const char* EvaluatorName(Evaluator evaluator) {
   return evaluator == Evaluator::kRaycast ? "raycast" : "exhaustive";
 }
 
-namespace {
-
-// Runs body(t) for t = 0..n-1, t > 0 on threads of their own; rethrows the first exception.
-void RunOnThreads(int n, const std::function<void(int)>& body) {
-  std::vector<std::exception_ptr> errors(static_cast<size_t>(n));
-  std::vector<std::thread> workers;
-  for (int t = 1; t < n; ++t) {
-    workers.emplace_back([&, t] {
-      try {
-        body(t);
-      } catch (...) {
-        errors[static_cast<size_t>(t)] = std::current_exception();
-      }
-    });
-  }
-  try {
-    body(0);
-  } catch (...) {
-    errors[0] = std::current_exception();
-  }
-  for (std::thread& w : workers) w.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
-}
-
-}  // namespace
-
 Visibility::Visibility(const map::SemanticOcTree& tree, const world::Aabb& bounds_W,
                        const ViewModel& model, Evaluator evaluator, const RaycastOptions& raycast,
                        int threads)
@@ -70,7 +41,7 @@ Visibility::Visibility(const map::SemanticOcTree& tree, const world::Aabb& bound
     // Each thread's evaluator has its own dense copy and scratch; building them concurrently
     // only reads the tree.
     raycast_.resize(static_cast<size_t>(threads_));
-    RunOnThreads(threads_, [&](int t) {
+    RunInParallel(threads_, [&](int t) {
       raycast_[static_cast<size_t>(t)] =
           std::make_unique<RaycastEvaluator>(tree, bounds_W, model, raycast);
     });
@@ -86,7 +57,7 @@ void Visibility::ForEachVisible(const std::vector<View>& views,
                                 const std::function<void(size_t, const VisibleSet&)>& fn) const {
   const int n = std::min(threads_, static_cast<int>(views.size()));
   std::atomic<size_t> next{0};  // views are taken in turn: which thread does one changes nothing
-  RunOnThreads(std::max(1, n), [&](int t) {
+  RunInParallel(n, [&](int t) {
     VisibleSet visible;
     for (size_t i = next++; i < views.size(); i = next++) {
       if (raycast_.empty()) {

@@ -95,78 +95,68 @@ std::string FieldOf(const fs::path& path) {
   return "no error";
 }
 
-TEST(CameraFile, RefusesDistortionSkewAndMissingFields) {
-  TempDir dir;
-  std::string ros = kRos;
-  ros.replace(ros.find("[0, 0, 0, 0, 0]"), 15, "[0.26, -0.9, 0, 0, 1.2]");
-  WriteText(dir / "dist.yaml", ros);
-  EXPECT_EQ(FieldOf(dir / "dist.yaml"), "distortion_coefficients");
-
-  std::string cv = kOpenCv;
-  cv.replace(cv.find("[ 0., 0., 0., 0., 0. ]"), 22, "[ 0.1, 0., 0., 0., 0. ]");
-  WriteText(dir / "cvdist.yaml", cv);
-  EXPECT_EQ(FieldOf(dir / "cvdist.yaml"), "distortion_coefficients");
-
-  std::string skew = kRos;
-  skew.replace(skew.find("517.3, 0,"), 9, "517.3, 2,");
-  WriteText(dir / "skew.yaml", skew);
-  EXPECT_EQ(FieldOf(dir / "skew.yaml"), "camera_matrix");
-
-  WriteText(dir / "nowidth.yaml", "camera: {height: 120, fx: 100, fy: 100, cx: 80, cy: 60}\n");
-  EXPECT_EQ(FieldOf(dir / "nowidth.yaml"), "camera.width");
-  WriteText(dir / "other.yaml", "foo: 1\n");
-  EXPECT_EQ(FieldOf(dir / "other.yaml"), "fx");
-  EXPECT_EQ(FieldOf(dir / "missing.yaml"), "");
-  WriteText(dir / "bad.yaml", "%YAML:1.0\ncamera_matrix: [1, 2\n");
-  EXPECT_NE(FieldOf(dir / "bad.yaml"), "no error");
+// `text` written to dir/name, then the field ReadCameraFile names ("no error" if none).
+std::string FieldOfText(const TempDir& dir, const std::string& name, const std::string& text) {
+  WriteText(dir / name, text);
+  return FieldOf(dir / name);
 }
 
-// Sizes beyond int (UB in the cast), rows × cols beyond int, and an OpenCV matrix whose data does
-// not match rows × cols (cv::Exception from OpenCV): each one line naming the field.
+// `text` with the first `from` replaced by `to`.
+std::string Edited(std::string text, const std::string& from, const std::string& to) {
+  text.replace(text.find(from), from.size(), to);
+  return text;
+}
+
+TEST(CameraFile, RefusesDistortionSkewAndMissingFields) {
+  TempDir dir;
+  EXPECT_EQ(
+      FieldOfText(dir, "dist.yaml", Edited(kRos, "[0, 0, 0, 0, 0]", "[0.26, -0.9, 0, 0, 1.2]")),
+      "distortion_coefficients");
+  EXPECT_EQ(FieldOfText(dir, "cvdist.yaml",
+                        Edited(kOpenCv, "[ 0., 0., 0., 0., 0. ]", "[ 0.1, 0., 0., 0., 0. ]")),
+            "distortion_coefficients");
+  EXPECT_EQ(FieldOfText(dir, "skew.yaml", Edited(kRos, "517.3, 0,", "517.3, 2,")), "camera_matrix");
+  EXPECT_EQ(
+      FieldOfText(dir, "nowidth.yaml", "camera: {height: 120, fx: 100, fy: 100, cx: 80, cy: 60}\n"),
+      "camera.width");
+  EXPECT_EQ(FieldOfText(dir, "other.yaml", "foo: 1\n"), "fx");
+  EXPECT_EQ(FieldOf(dir / "missing.yaml"), "");
+  EXPECT_NE(FieldOfText(dir, "bad.yaml", "%YAML:1.0\ncamera_matrix: [1, 2\n"), "no error");
+}
+
+// Sizes beyond int (UB in the cast), rows × cols beyond int, and a matrix whose data does not
+// match rows × cols: each one line naming the field.
 TEST(CameraFile, HugeIntegersAndMalformedMatricesNameTheField) {
   TempDir dir;
-  std::string ros = kRos;
-  ros.replace(ros.find("image_width: 640"), 16, "image_width: 1e300");
-  WriteText(dir / "wide.yaml", ros);
-  EXPECT_EQ(FieldOf(dir / "wide.yaml"), "image_width");
-
-  ros = kRos;
-  ros.replace(ros.find("rows: 3"), 7, "rows: 1073741824");
-  ros.replace(ros.find("cols: 3"), 7, "cols: 1073741824");
-  WriteText(dir / "rows.yaml", ros);
-  EXPECT_EQ(FieldOf(dir / "rows.yaml"), "camera_matrix");
-
-  std::string cv = kOpenCv;
-  cv.replace(cv.find("image_height: 240"), 17, "image_height: 3e9");
-  WriteText(dir / "tall.yaml", cv);
-  EXPECT_EQ(FieldOf(dir / "tall.yaml"), "image_height");
-
-  cv = kOpenCv;
-  cv.replace(cv.find("   cols: 3"), 10, "   cols: 4");
-  WriteText(dir / "cvshape.yaml", cv);
-  EXPECT_EQ(FieldOf(dir / "cvshape.yaml"), "camera_matrix");
-
-  WriteText(dir / "block.yaml", "width: 4e12\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 2\ncy: 1.5\n");
-  EXPECT_EQ(FieldOf(dir / "block.yaml"), "width");
+  EXPECT_EQ(FieldOfText(dir, "wide.yaml", Edited(kRos, "image_width: 640", "image_width: 1e300")),
+            "image_width");
+  EXPECT_EQ(FieldOfText(
+                dir, "rows.yaml",
+                Edited(Edited(kRos, "rows: 3", "rows: 1073741824"), "cols: 3", "cols: 1073741824")),
+            "camera_matrix");
+  EXPECT_EQ(
+      FieldOfText(dir, "tall.yaml", Edited(kOpenCv, "image_height: 240", "image_height: 3e9")),
+      "image_height");
+  EXPECT_EQ(FieldOfText(dir, "cvshape.yaml", Edited(kOpenCv, "   cols: 3", "   cols: 4")),
+            "camera_matrix");
+  EXPECT_EQ(
+      FieldOfText(dir, "block.yaml", "width: 4e12\nheight: 3\nfx: 2.5\nfy: 2.5\ncx: 2\ncy: 1.5\n"),
+      "width");
 
   // tests/fuzz/regressions/camera, found while OpenCV's FileStorage read these files: a document
   // that is not a mapping (cv::Exception from operator[]), a parse that threw std::length_error,
-  // and a matrix whose cols claimed billions (allocated and cleared). yaml-cpp reads them now.
-  WriteText(dir / "scalar.yml", "%YAML:1.0\n--f-");
-  EXPECT_EQ(FieldOf(dir / "scalar.yml"), "");
-  WriteText(dir / "list.yml", "%YAML:1.0\n- 1\n- 2\n");
-  EXPECT_EQ(FieldOf(dir / "list.yml"), "");
-  WriteText(dir / "length.yml",
-            "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
-            "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d \n"
-            "dat a : [ 525., 0., 319.5, 0., 525., 239.5, 0., 0., 1. ]\n"
-            "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   : 1\n"
-            "   cols: 5\n   dt: ., 0., 0., 0. ]\n");
-  EXPECT_EQ(FieldOf(dir / "length.yml"), "camera_matrix.data");
-  cv = kOpenCv;
-  cv.replace(cv.find("   rows: 1"), 10, "   rows: 1073741824");
-  WriteText(dir / "claims.yml", cv);
-  EXPECT_EQ(FieldOf(dir / "claims.yml"), "distortion_coefficients");
+  // and a matrix whose size claimed billions (allocated and cleared). yaml-cpp reads them now.
+  EXPECT_EQ(FieldOfText(dir, "scalar.yml", "%YAML:1.0\n--f-"), "");
+  EXPECT_EQ(FieldOfText(dir, "list.yml", "%YAML:1.0\n- 1\n- 2\n"), "");
+  EXPECT_EQ(FieldOfText(dir, "length.yml",
+                        "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                        "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d \n"
+                        "dat a : [ 525., 0., 319.5, 0., 525., 239.5, 0., 0., 1. ]\n"
+                        "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n"
+                        "   : 1\n   cols: 5\n   dt: ., 0., 0., 0. ]\n"),
+            "camera_matrix.data");
+  EXPECT_EQ(FieldOfText(dir, "claims.yml", Edited(kOpenCv, "   rows: 1", "   rows: 1073741824")),
+            "distortion_coefficients");
 }
 
 }  // namespace
