@@ -33,7 +33,7 @@ RunHistory RunHistory::Open(db::Database& database, const fs::path& run_dir) {
                     (clouds ? "semexp-fuse" : "semexp-segment, semexp-annotate, then semexp-fuse") +
                     " first)");
   }
-  const map::FuseOptions fuse = map::RecordedFuseOptions(database, run_dir);
+  const stages::FuseOptions fuse = stages::RecordedFuseOptions(database, run_dir);
   Require(fuse.history, db_file, "voxel_updates",
           "no voxel history: the last semexp-fuse ran with --history false (rerun semexp-fuse "
           "--history true)");

@@ -11,7 +11,7 @@
 #include "pipeline/core/labels.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
-#include "pipeline/map/fuse.h"
+#include "pipeline/stages/fuse.h"
 
 namespace semexp::audit {
 

@@ -1,8 +1,5 @@
-# Annotated clouds: back-projection, label-safe downsampling, PCD I/O (binary and LZF
-# binary_compressed), semexp-annotate. PCD I/O is our own (see pcd_write.cc); PCL is only used by
-# tests/cloud to check compatibility.
-add_library(semexp_cloud STATIC
-  annotate.cc backproject.cc block_file.cc downsample.cc pcd_read.cc pcd_write.cc)
-target_link_libraries(semexp_cloud PUBLIC semexp_app semexp_segmentation semexp_io)
-target_link_libraries(semexp_cloud PRIVATE liblzf::liblzf)
+# Annotated clouds: back-projection of depth with its segmentation, label-safe downsampling.
+# Their PCD files are pipeline/io's.
+add_library(semexp_cloud STATIC backproject.cc downsample.cc)
+target_link_libraries(semexp_cloud PUBLIC semexp_core semexp_segmentation)
 semexp_warnings(semexp_cloud)

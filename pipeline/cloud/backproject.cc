@@ -31,13 +31,6 @@ void AnnotateOptions::Check() const {
       !(downsample == 0 || (downsample >= 0.001 && downsample <= 10))) {
     throw UsageError("--downsample", "expected 0 (off) or a voxel size of 0.001..10 m");
   }
-  if (pcd_data != "binary_compressed" && pcd_data != "binary") {
-    throw UsageError("--pcd-data", "expected binary_compressed or binary, got '" + pcd_data + "'");
-  }
-}
-
-fs::path CloudPath(const fs::path& run_dir, const std::string& timestamp) {
-  return run_dir / "clouds" / (timestamp + ".pcd");
 }
 
 AnnotatedCloud Backproject(const PinholeCamera& camera, const Transform& T_W_C,

@@ -38,4 +38,11 @@ void PinholeCamera::Check(const std::string& file) const {
           "expected a finite value > min_range");
 }
 
+uint16_t EncodeDepth(float metres, double depth_scale) {
+  if (!std::isfinite(metres) || metres <= 0) return 0;
+  const double value = std::round(static_cast<double>(metres) * depth_scale);
+  if (value < 1 || value > 65535) return 0;
+  return static_cast<uint16_t>(value);
+}
+
 }  // namespace semexp

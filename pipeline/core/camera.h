@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 
 namespace semexp {
@@ -37,5 +38,9 @@ struct PinholeCamera {
   // Throws Error(file, "camera.<field>", ...) for a value no camera can have.
   void Check(const std::string& file) const;
 };
+
+// Metres → the 16-bit depth value a depth image stores (value = metres × depth_scale, rounded;
+// 0 for no data: non-finite, not positive, or beyond 65535 / depth_scale).
+uint16_t EncodeDepth(float metres, double depth_scale);
 
 }  // namespace semexp

@@ -223,13 +223,6 @@ ImageU16 LoadInstances(const Flight& f, size_t i) {
   return CheckedSize(ReadPngGray16(f.InstancePath(i)), f.InstancePath(i), f.camera);
 }
 
-uint16_t EncodeDepth(float metres, double depth_scale) {
-  if (!std::isfinite(metres) || metres <= 0) return 0;
-  const double value = std::round(static_cast<double>(metres) * depth_scale);
-  if (value < 1 || value > 65535) return 0;
-  return static_cast<uint16_t>(value);
-}
-
 FlightWriter::FlightWriter(fs::path dir, const Flight& header) : dir_(std::move(dir)) {
   flight_ = header;
   flight_.frames.clear();

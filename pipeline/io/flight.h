@@ -51,8 +51,6 @@ ImageU16 LoadDepth(const Flight& flight, size_t i);      // raw 16-bit values
 ImageU8 LoadLabels(const Flight& flight, size_t i);      // class id + 1, 0 = none
 ImageU16 LoadInstances(const Flight& flight, size_t i);  // instance id, 0 = none
 
-// Metres → 16-bit depth value (0 for no data, non-finite or beyond 65535 / scale).
-uint16_t EncodeDepth(float metres, double depth_scale);
 
 // Writes a flight into `dir` (normally a StagingDir path): frames as they come, listings and
 // flight.yaml on Finish(). Labels and instances are written when given for every frame.

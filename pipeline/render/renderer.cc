@@ -264,4 +264,13 @@ RenderedView Renderer::Render(const PinholeCamera& camera, const Transform& T_W_
   return out;
 }
 
+ImageU8 OnWhite(const RenderedView& view) {
+  ImageU8 rgb = view.rgb;
+  for (size_t i = 0; i < view.depth.data.size(); ++i) {
+    if (view.depth.data[i] > 0) continue;
+    for (size_t c = 0; c < 3; ++c) rgb.data[i * 3 + c] = 255;
+  }
+  return rgb;
+}
+
 }  // namespace semexp::render

@@ -44,4 +44,8 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
 };
 
+// A figure's image: the rendered colour, white (255) where nothing was hit
+// (depth 0).
+ImageU8 OnWhite(const RenderedView& view);
+
 }  // namespace semexp::render

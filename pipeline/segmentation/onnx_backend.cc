@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
 #include "pipeline/segmentation/topk.h"
 
 namespace semexp::segmentation {

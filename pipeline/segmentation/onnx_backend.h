@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "pipeline/core/image.h"
-#include "pipeline/segmentation/segmentation_io.h"
+#include "pipeline/segmentation/frame_segmentation.h"
 
 namespace semexp::segmentation {
 

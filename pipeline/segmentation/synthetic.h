@@ -6,7 +6,7 @@
 #include "pipeline/core/camera.h"
 #include "pipeline/core/image.h"
 #include "pipeline/segmentation/noise_model.h"
-#include "pipeline/segmentation/segmentation_io.h"
+#include "pipeline/segmentation/frame_segmentation.h"
 
 namespace semexp::segmentation {
 

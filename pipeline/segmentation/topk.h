@@ -2,7 +2,7 @@
 
 #include <array>
 
-#include "pipeline/segmentation/segmentation_io.h"
+#include "pipeline/segmentation/frame_segmentation.h"
 
 namespace semexp::segmentation {
 

@@ -1,4 +1,4 @@
-# The simulated RGB-D sensor: world + renderer → flights (semexp-simulate, later the explore loop).
-add_library(semexp_sensor STATIC simulate.cc)
-target_link_libraries(semexp_sensor PUBLIC semexp_app semexp_world semexp_render semexp_io)
+# The simulated RGB-D sensor: a rendered view → what a flight records of it.
+add_library(semexp_sensor STATIC sensor_frame.cc)
+target_link_libraries(semexp_sensor PUBLIC semexp_core semexp_render)
 semexp_warnings(semexp_sensor)

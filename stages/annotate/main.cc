@@ -1,19 +1,19 @@
 // semexp-annotate: annotated world-frame point clouds from depth, poses and segmentation
 // (DESIGN §3, schemas/cloud.md).
 #include "pipeline/app/stage.h"
-#include "pipeline/cloud/annotate.h"
+#include "pipeline/stages/annotate.h"
 
 int main(int argc, char** argv) {
-  semexp::cloud::AnnotateOptions opts;
+  semexp::stages::AnnotateOptions opts;
   semexp::app::Stage stage("annotate",
                            "Back-project each depth image into world-frame points with the "
                            "segmentation's class, class colour and confidence (RUN/clouds/*.pcd).");
   CLI::App& cli = stage.cli();
-  cli.add_option("--far", opts.far,
+  cli.add_option("--far", opts.cloud.far,
                  "Depth beyond the camera's max_range: carve = keep with label 0 (fusion carves "
                  "free space up to max range), drop = drop")
       ->check(CLI::IsMember({"carve", "drop"}));
-  cli.add_option("--downsample", opts.downsample,
+  cli.add_option("--downsample", opts.cloud.downsample,
                  "Label-safe voxel downsampling: voxel size in metres, 0 = off");
   cli.add_option("--pcd-data", opts.pcd_data,
                  "PCD DATA of the clouds: binary_compressed = PCL's LZF format (about a third "
@@ -21,5 +21,5 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"binary_compressed", "binary"}));
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
-      [&](semexp::app::StageContext& ctx) { semexp::cloud::Annotate(opts, ctx); });
+      [&](semexp::app::StageContext& ctx) { semexp::stages::RunAnnotate(opts, ctx); });
 }

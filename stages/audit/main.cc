@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "pipeline/app/stage.h"
-#include "pipeline/audit/commands.h"
+#include "pipeline/stages/audit.h"
 
 int main(int argc, char** argv) {
   semexp::app::Stage stage(
@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
       "one voxel's updates, label flips, one object's surface voxels "
       "(schemas/audit.md).",
       {"--run", "Run directory (its run.db holds the voxel history)", "run.db"});
-  semexp::audit::Commands commands(stage.cli());
+  semexp::stages::AuditCommands commands(stage.cli());
   return stage.Main(
       argc, argv, [&] { commands.Check(stage.common().run_dir); },
       [&](semexp::app::StageContext& ctx) { commands.Run(ctx, std::cout); });

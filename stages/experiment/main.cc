@@ -3,7 +3,7 @@
 
 #include <iostream>
 
-#include "pipeline/app/experiment.h"
+#include "pipeline/stages/experiment.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
@@ -14,8 +14,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::string seeds;
   std::string out;
-  app::ExperimentOptions options;
-  app::GenerateOptions generate;
+  semexp::stages::ExperimentOptions options;
+  semexp::stages::GenerateOptions generate;
   std::string runs_root = options.runs_root.string();
   std::string bin = generate.bin.string();
   std::string report;
@@ -43,17 +43,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (!seeds.empty()) options.seeds = app::ParseSeeds(seeds);
+    if (!seeds.empty()) options.seeds = semexp::stages::ParseSeeds(seeds);
     options.runs_root = runs_root;
     generate.bin = bin;
     generate.report = report;
-    std::vector<app::Experiment> experiments;
-    for (const std::string& f : files) experiments.push_back(app::LoadExperiment(f, options));
+    std::vector<semexp::stages::Experiment> experiments;
+    for (const std::string& f : files) experiments.push_back(semexp::stages::LoadExperiment(f, options));
     std::string text;
     if (format == "make") {
-      text = app::GenerateMake(experiments, generate);
+      text = semexp::stages::GenerateMake(experiments, generate);
     } else if (format == "json") {
-      text = app::GenerateJson(experiments, generate);
+      text = semexp::stages::GenerateJson(experiments, generate);
     } else {
       for (const auto& ex : experiments) {
         for (const auto& run : ex.runs) text += run.dir.string() + "\n";

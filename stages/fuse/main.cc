@@ -1,14 +1,14 @@
 // semexp-fuse: annotated clouds → the semantic OctoMap, snapshots and voxel history (DESIGN §3).
 #include "pipeline/app/stage.h"
-#include "pipeline/map/fuse.h"
+#include "pipeline/stages/fuse.h"
 
 int main(int argc, char** argv) {
-  semexp::map::FuseOptions opts;
+  semexp::stages::FuseOptions opts;
   semexp::app::Stage stage("fuse",
                            "Fuse RUN/clouds into the semantic OctoMap RUN/map/map.ot "
                            "(+ map.bt, map_color.ot, snapshots/) in frame order.");
-  semexp::map::AddFuseOptions(stage.cli(), opts);
+  semexp::stages::AddFuseOptions(stage.cli(), opts);
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
-      [&](semexp::app::StageContext& ctx) { semexp::map::Fuse(opts, ctx); });
+      [&](semexp::app::StageContext& ctx) { semexp::stages::RunFuse(opts, ctx); });
 }

@@ -1,9 +1,9 @@
 // semexp-metrics: per-iteration coverage, voxel, object and accuracy metrics (DESIGN §5).
 #include "pipeline/app/stage.h"
-#include "pipeline/metrics/metrics_stage.h"
+#include "pipeline/stages/metrics.h"
 
 int main(int argc, char** argv) {
-  semexp::metrics::MetricsOptions opts;
+  semexp::stages::MetricsOptions opts;
   semexp::metrics::Thresholds& t = opts.thresholds;
   semexp::app::Stage stage("metrics",
                            "Measure the map after every iteration (re-fusing RUN/clouds) against "
@@ -18,5 +18,5 @@ int main(int argc, char** argv) {
                  "An object is detected with this many surface voxels of its class");
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
-      [&](semexp::app::StageContext& ctx) { semexp::metrics::Metrics(opts, ctx); });
+      [&](semexp::app::StageContext& ctx) { semexp::stages::RunMetrics(opts, ctx); });
 }

@@ -1,9 +1,9 @@
 // semexp-render: map snapshots as figures (DESIGN §3).
 #include "pipeline/app/stage.h"
-#include "pipeline/render/figures.h"
+#include "pipeline/stages/render.h"
 
 int main(int argc, char** argv) {
-  semexp::render::RenderOptions opts;
+  semexp::stages::RenderOptions opts;
   semexp::app::Stage stage("render",
                            "Render RUN/map/map.ot and its snapshots with the flown path and "
                            "viewpoints into RUN/figures/*.png, and plot the run's metrics.");
@@ -18,5 +18,5 @@ int main(int argc, char** argv) {
                  "Also plot run.db's metrics into RUN/figures/plots/ with gnuplot (true|false)");
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
-      [&](semexp::app::StageContext& ctx) { semexp::render::RenderFigures(opts, ctx); });
+      [&](semexp::app::StageContext& ctx) { semexp::stages::RunRender(opts, ctx); });
 }

@@ -1,9 +1,9 @@
 // semexp-replay: planner decisions of an explored run re-run on the fused map states.
 #include "pipeline/app/stage.h"
-#include "pipeline/planner/replay.h"
+#include "pipeline/stages/replay.h"
 
 int main(int argc, char** argv) {
-  semexp::planner::ReplayOptions opts;
+  semexp::stages::ReplayOptions opts;
   semexp::app::Stage stage("replay",
                            "Re-run an explored run's planner on its re-fused map states: verify "
                            "every decision, or score every candidate with all seven utilities.");
@@ -12,5 +12,5 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"verify", "counterfactual"}));
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
-      [&](semexp::app::StageContext& ctx) { semexp::planner::Replay(opts, ctx); });
+      [&](semexp::app::StageContext& ctx) { semexp::stages::RunReplay(opts, ctx); });
 }

@@ -1,9 +1,9 @@
 // semexp-report: Table 4, comparison plots and index.html over many runs (DESIGN §3).
 #include "pipeline/app/stage.h"
-#include "pipeline/report/report.h"
+#include "pipeline/stages/report.h"
 
 int main(int argc, char** argv) {
-  semexp::report::ReportOptions opts;
+  semexp::stages::ReportOptions opts;
   semexp::app::Stage stage(
       "report",
       "Compare runs: Table 4 (table4.md/.tex/.csv), coverage and per-class plots (Figs. 13-16), "
@@ -22,5 +22,5 @@ int main(int argc, char** argv) {
   cli.add_option("--title", opts.title, "Page title (default: semexp report: NAME)");
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
-      [&](semexp::app::StageContext& ctx) { semexp::report::Report(opts, ctx); });
+      [&](semexp::app::StageContext& ctx) { semexp::stages::RunReport(opts, ctx); });
 }

@@ -1,9 +1,9 @@
 // semexp-segment: per-frame labels, confidences and top-k classes for a flight (DESIGN §3).
 #include "pipeline/app/stage.h"
-#include "pipeline/segmentation/segment.h"
+#include "pipeline/stages/segment.h"
 
 int main(int argc, char** argv) {
-  semexp::segmentation::SegmentOptions opts;
+  semexp::stages::SegmentOptions opts;
   semexp::app::Stage stage("segment",
                            "Segment every frame of RUN/flight into RUN/segmentation: "
                            "labels, confidences and top-3 classes (synthetic noise "
@@ -35,5 +35,5 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"logits", "probabilities"}));
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
-      [&](semexp::app::StageContext& ctx) { semexp::segmentation::Segment(opts, ctx); });
+      [&](semexp::app::StageContext& ctx) { semexp::stages::RunSegment(opts, ctx); });
 }

@@ -1,9 +1,9 @@
 // semexp-simulate: render a flight through a world along given poses (DESIGN §3).
 #include "pipeline/app/stage.h"
-#include "pipeline/sensor/simulate.h"
+#include "pipeline/stages/simulate.h"
 
 int main(int argc, char** argv) {
-  semexp::sensor::SimulateOptions opts;
+  semexp::stages::SimulateOptions opts;
   semexp::app::Stage stage("simulate",
                            "Render an RGB-D flight with ground-truth labels and "
                            "instances through a world along a TUM trajectory.");
@@ -23,5 +23,5 @@ int main(int argc, char** argv) {
   cli.add_option("--segments", opts.segments, "Facets around cylinders and spheres");
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
-      [&](semexp::app::StageContext& ctx) { semexp::sensor::Simulate(opts, ctx); });
+      [&](semexp::app::StageContext& ctx) { semexp::stages::RunSimulate(opts, ctx); });
 }

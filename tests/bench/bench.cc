@@ -25,18 +25,21 @@
 
 #include "pipeline/app/recorded.h"
 #include "pipeline/cloud/cloud.h"
+#include "pipeline/io/pcd.h"
 #include "pipeline/core/labels.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/map/integrator.h"
 #include "pipeline/map/ray.h"
 #include "pipeline/planner/exhaustive.h"
-#include "pipeline/planner/explore.h"
+#include "pipeline/stages/explore.h"
 #include "pipeline/planner/utility.h"
 #include "pipeline/planner/visibility.h"
 #include "pipeline/world/world.h"
 
 namespace semexp::bench {
+
+using namespace semexp::io;  // the file formats under test
 namespace {
 
 namespace fs = std::filesystem;
@@ -162,19 +165,19 @@ double EpochSeconds(const std::string& iso) {
 
 struct Inputs {
   fs::path run;
-  planner::ExploreOptions explore;
+  stages::ExploreOptions explore;
   world::World world;
   io::Flight flight;
   std::vector<cloud::AnnotatedCloud> clouds;  // all frames, in flight order
 };
 
 // The options the run's explore recorded, as replay re-creates them.
-planner::ExploreOptions RecordedExplore(db::Database& database, const fs::path& run) {
+stages::ExploreOptions RecordedExplore(db::Database& database, const fs::path& run) {
   const std::optional<json> recorded = app::RecordedOptionsJson(database, "explore");
   if (!recorded) throw std::runtime_error(run.string() + ": no successful explore recorded");
-  planner::ExploreOptions options;
+  stages::ExploreOptions options;
   CLI::App cli;
-  planner::AddExploreOptions(cli, options);
+  stages::AddExploreOptions(cli, options);
   app::ParseRecordedOptions(*recorded, cli, {"world"}, run / "run.db", "explore",
                             {"--world", (run / "world.json").string()});
   options.Check();
@@ -416,7 +419,7 @@ struct Candidate {
 };
 
 json BenchGain(const Inputs& in, db::Database& database, int every) {
-  planner::ExploreOptions explore = in.explore;
+  stages::ExploreOptions explore = in.explore;
   const LabelSet labels = LabelSet::LoadNamed(in.world.label_set);
   explore.utility_params.interest_labels =
       planner::MakeUtilityParams(explore.utility, explore.interest, labels).interest_labels;
@@ -719,7 +722,7 @@ int Main(int argc, char** argv) {
   in.world = world::LoadWorld(run / "world.json");
   in.flight = io::ReadFlight(run / "flight");
   for (const auto& frame : in.flight.frames) {
-    in.clouds.push_back(cloud::ReadCloud(cloud::CloudPath(run, frame.timestamp)));
+    in.clouds.push_back(io::ReadCloud(io::CloudPath(run, frame.timestamp)));
   }
   std::cerr << "bench: " << in.clouds.size() << " clouds in memory\n";
   j["inputs"] = {{"run", run.string()},

@@ -10,12 +10,15 @@
 #include <iostream>
 
 #include "pipeline/cloud/cloud.h"
+#include "pipeline/io/pcd.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
 #include "tests/cloud/cloud_fixtures.h"
 #include "tests/support/temp_dir.h"
 
 namespace semexp::cloud {
+
+using namespace semexp::io;  // the file formats under test
 namespace {
 
 using testing::ReadText;

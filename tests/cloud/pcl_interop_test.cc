@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "pipeline/cloud/cloud.h"
+#include "pipeline/io/pcd.h"
 #include "tests/cloud/cloud_fixtures.h"
 #include "tests/support/temp_dir.h"
 
@@ -47,6 +48,8 @@ POINT_CLOUD_REGISTER_POINT_STRUCT(SemanticPoint,
                                       std::uint32_t, label, label)(float, confidence, confidence))
 
 namespace semexp::cloud {
+
+using namespace semexp::io;  // the file formats under test
 namespace {
 
 using testing::ReadText;

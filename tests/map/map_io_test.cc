@@ -1,4 +1,4 @@
-#include "pipeline/map/map_io.h"
+#include "pipeline/io/map_io.h"
 
 #include <gtest/gtest.h>
 #include <octomap/ColorOcTree.h>
@@ -13,6 +13,8 @@
 #include "tests/support/temp_dir.h"
 
 namespace semexp::map {
+
+using namespace semexp::io;  // the file formats under test
 namespace {
 
 using semexp::testing::TempDir;

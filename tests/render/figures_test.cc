@@ -1,6 +1,6 @@
 // The figures' scene builder and framing: map voxels as cubes, a rendered voxel
 // against analytic depth and colour, framing keeping the box in view.
-#include "pipeline/render/figures.h"
+#include "pipeline/stages/render.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // semexp-render's metric plots: reading run.db, series built from the metrics, class colours.
-#include "pipeline/render/plots.h"
+#include "pipeline/stages/render_plots.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "pipeline/plot/plot.h"
 #include "tests/support/temp_dir.h"
 
-namespace semexp::render {
+namespace semexp::stages {
 namespace {
 
 using semexp::testing::TempDir;
@@ -133,4 +133,4 @@ TEST(ReadRunMetrics, ReadsRowsClassesWithVoxelsAndTheThreshold) {
 }
 
 }  // namespace
-}  // namespace semexp::render
+}  // namespace semexp::stages

@@ -8,7 +8,7 @@
 #include "pipeline/core/image.h"
 #include "pipeline/core/labels.h"
 #include "pipeline/segmentation/noise_model.h"
-#include "pipeline/segmentation/segmentation_io.h"
+#include "pipeline/io/segmentation_io.h"
 
 namespace semexp::segmentation::testing {
 

@@ -7,13 +7,13 @@ foreach(stage simulate segment annotate fuse explore replay metrics render repor
     list(APPEND stage_exes semexp-${stage})
   endif()
 endforeach()
-set(SEMEXP_STAGE_TEST_LIBS_annotate semexp_cloud)
+set(SEMEXP_STAGE_TEST_LIBS_annotate semexp_cloud semexp_io)
 set(SEMEXP_STAGE_TEST_LIBS_fuse semexp_world semexp_segmentation
     semexp_map)
 set(SEMEXP_STAGE_TEST_LIBS_explore semexp_world semexp_metrics semexp_planner)
 set(SEMEXP_STAGE_TEST_LIBS_render semexp_io)
 set(SEMEXP_STAGE_TEST_LIBS_metrics semexp_world)
-set(SEMEXP_STAGE_TEST_LIBS_audit semexp_cloud)
+set(SEMEXP_STAGE_TEST_LIBS_audit semexp_cloud semexp_io)
 # Bad input across every stage writes a float TIFF (NaN depth) with OpenCV.
 set(SEMEXP_STAGE_TEST_LIBS_bad_input opencv_core opencv_imgcodecs)
 # The long ones first in a fresh build (120-iteration explorations, 60 bad inputs, Chromium).

@@ -6,19 +6,22 @@
 #include <set>
 
 #include "pipeline/cloud/cloud.h"
+#include "pipeline/io/pcd.h"
 #include "pipeline/core/fs.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/io/image_io.h"
-#include "pipeline/segmentation/segmentation_io.h"
+#include "pipeline/io/segmentation_io.h"
 #include "tests/support/run_command.h"
 
 namespace semexp {
+
+using namespace semexp::io;  // the file formats under test
 namespace {
 
 using cloud::AnnotatedCloud;
-using cloud::CloudPath;
-using cloud::ReadCloud;
+using io::CloudPath;
+using io::ReadCloud;
 using testing::CommandResult;
 using testing::CountLines;
 using testing::ReadText;
@@ -83,12 +86,12 @@ class Annotate : public ::testing::Test {
   // two classes (by id) sharing the rest.
   void WriteSegmentation(bool topk, const std::string& backend = "precomputed") const {
     fs::create_directories(seg_dir());
-    segmentation::SegmentationInfo info;
+    io::SegmentationInfo info;
     info.backend = backend;
     info.has_images = backend != "none";
     info.has_topk = topk;
     info.frames = flight_.frames.size();
-    segmentation::WriteInfo(seg_dir(), info);
+    io::WriteInfo(seg_dir(), info);
     if (!info.has_images) return;
     for (size_t i = 0; i < flight_.frames.size(); ++i) {
       segmentation::FrameSegmentation f;
@@ -113,7 +116,7 @@ class Annotate : public ::testing::Test {
           }
         }
       }
-      segmentation::WriteFrame(seg_dir(), flight_.frames[i].timestamp, f);
+      io::WriteFrame(seg_dir(), flight_.frames[i].timestamp, f);
     }
   }
 
@@ -343,11 +346,11 @@ class AnnotateBadInput : public Annotate, public ::testing::WithParamInterface<B
     } else if (name == "depth_8bit") {
       io::WritePng(depth, ImageU8(64, 48, 1, 7));
     } else if (name == "label_wrong_size") {
-      io::WritePng(segmentation::LabelPath(seg_dir(), ts), ImageU8(32, 24, 1, 1));
+      io::WritePng(io::LabelPath(seg_dir(), ts), ImageU8(32, 24, 1, 1));
     } else if (name == "label_not_in_set") {
-      ImageU8 labels = io::ReadPngGray8(segmentation::LabelPath(seg_dir(), ts));
+      ImageU8 labels = io::ReadPngGray8(io::LabelPath(seg_dir(), ts));
       labels.at(5, 6) = 200;
-      io::WritePng(segmentation::LabelPath(seg_dir(), ts), labels);
+      io::WritePng(io::LabelPath(seg_dir(), ts), labels);
     } else if (name == "nan_in_pose") {
       const fs::path gt = run() / "flight" / "groundtruth.txt";
       std::string text = ReadText(gt);

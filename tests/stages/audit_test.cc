@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pipeline/cloud/cloud.h"
+#include "pipeline/io/pcd.h"
 #include "pipeline/core/fs.h"
 #include "pipeline/core/labels.h"
 #include "pipeline/core/pose.h"
@@ -21,6 +22,8 @@
 #include "tests/support/run_command.h"
 
 namespace semexp {
+
+using namespace semexp::io;  // the file formats under test
 namespace {
 
 using testing::CommandResult;
@@ -140,7 +143,7 @@ void WriteHandMadeRun(const fs::path& run, bool labelled = true) {
       cloud.points.push_back(p);
     }
     fs::create_directories(run / "clouds");
-    cloud::WriteCloud(cloud::CloudPath(run, frame.timestamp), cloud, labels);
+    io::WriteCloud(io::CloudPath(run, frame.timestamp), cloud, labels);
   }
   writer.Finish();
 }

@@ -8,7 +8,7 @@
 #include "pipeline/core/fs.h"
 #include "pipeline/core/labels.h"
 #include "pipeline/db/database.h"
-#include "pipeline/map/map_io.h"
+#include "pipeline/io/map_io.h"
 #include "pipeline/metrics/voxel_counts.h"
 #include "pipeline/planner/exhaustive.h"
 #include "pipeline/planner/utility.h"
@@ -18,6 +18,8 @@
 #include "tests/support/stage_test.h"
 
 namespace semexp {
+
+using namespace semexp::io;  // the file formats under test
 namespace {
 
 using testing::CommandResult;
@@ -158,7 +160,7 @@ TEST(Explore, BadInputIsRefusedBeforeAnyWork) {
 }
 
 double Coverage(const fs::path& run, const std::string& world_name) {
-  const auto tree = map::ReadSemanticTree(run / "map" / "explore_final.ot");
+  const auto tree = io::ReadSemanticTree(run / "map" / "explore_final.ot");
   return metrics::CountVoxels(*tree, world::LoadWorld(World(world_name)).bounds).coverage();
 }
 
@@ -227,7 +229,7 @@ TEST(Explore, EvaluatorsAgreeOnRecordedPaperHouseStates) {
   for (int k = 4; k < 24; k += 4) {
     char name[32];
     std::snprintf(name, sizeof(name), "iter_%04d.ot", k);
-    const auto tree = map::ReadSemanticTree(run / "map" / "snapshots" / name);
+    const auto tree = io::ReadSemanticTree(run / "map" / "snapshots" / name);
     std::vector<planner::View> views;
     auto q =
         database.Prepare("SELECT x, y, z, yaw FROM candidates WHERE iteration = ? AND node > 0");

@@ -11,12 +11,14 @@
 #include "pipeline/core/pose.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
-#include "pipeline/map/map_io.h"
-#include "pipeline/segmentation/segmentation_io.h"
+#include "pipeline/io/map_io.h"
+#include "pipeline/io/segmentation_io.h"
 #include "pipeline/world/world.h"
 #include "tests/support/run_command.h"
 
 namespace semexp {
+
+using namespace semexp::io;  // the file formats under test
 namespace {
 
 using testing::CommandResult;
@@ -72,12 +74,12 @@ void WriteGroundTruthSegmentation(const fs::path& run) {
     for (size_t p = 0; p < f.labels.data.size(); ++p) {
       f.confidence.data[p] = f.labels.data[p] == 0 ? 0 : segmentation::EncodeUnit(0.9F);
     }
-    segmentation::WriteFrame(dir, flight.frames[i].timestamp, f);
+    io::WriteFrame(dir, flight.frames[i].timestamp, f);
   }
-  segmentation::SegmentationInfo info;
+  io::SegmentationInfo info;
   info.backend = "precomputed";
   info.frames = flight.frames.size();
-  segmentation::WriteInfo(dir, info);
+  io::WriteInfo(dir, info);
 }
 
 class FuseStage : public ::testing::Test {
@@ -155,7 +157,7 @@ TEST_F(FuseStage, OutputsOpenInStockToolsAndTheSemanticTypeReadsBack) {
                            "snapshots/iter_0010.ot", "snapshots/iter_0015.ot"}) {
     EXPECT_TRUE(fs::exists(Run() / "map" / name)) << name;
   }
-  const auto tree = map::ReadSemanticTree(Run() / "map" / "map.ot");
+  const auto tree = io::ReadSemanticTree(Run() / "map" / "map.ot");
   EXPECT_GT(tree->size(), 1000U);
   if (fs::exists("/usr/bin/convert_octree")) {
     TempDir out;

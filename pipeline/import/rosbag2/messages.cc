@@ -178,7 +178,7 @@ ImageU16 ToDepth(const ImageMsg& image, double float_depth_scale, const MessageS
       if (is_float) {
         float metres;
         std::memcpy(&metres, b, 4);
-        depth.at(x, y) = io::EncodeDepth(metres, float_depth_scale);
+        depth.at(x, y) = EncodeDepth(metres, float_depth_scale);
       } else {
         uint16_t value;
         std::memcpy(&value, b, 2);

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <cstdint>
+
+#include "pipeline/core/image.h"
+
+namespace semexp::segmentation {
+
+// Number of ranked classes kept per pixel for Bayesian fusion.
+inline constexpr int kTopK = 3;
+
+// One frame's segmentation. Label images use class id + 1 (0 = none); confidences and
+// probabilities are stored as value × 65535. Top-k images have kTopK channels, rank 1 first
+// (rank 1 equals labels/confidence).
+struct FrameSegmentation {
+  ImageU8 labels;       // 1 channel
+  ImageU16 confidence;  // 1 channel
+  ImageU8 topk_class;   // kTopK channels, empty when the backend gives no top-k
+  ImageU16 topk_prob;   // kTopK channels, likewise
+};
+
+// value × 65535, rounded and clamped: the stored form of a confidence or probability.
+uint16_t EncodeUnit(float value);
+inline float DecodeUnit(uint16_t stored) { return static_cast<float>(stored) / 65535.0F; }
+
+}  // namespace semexp::segmentation

@@ -1,0 +1,24 @@
+# The stage bodies: one file (and library) per semexp-<stage>. A body reads and writes a run
+# directory through pipeline/io, records itself in run.db through pipeline/db, and calls the
+# algorithm libraries; stages/<stage>/main.cc only parses the command line and calls it.
+function(semexp_stage_body name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(semexp_stage_${name} STATIC ${B_SOURCES})
+  target_link_libraries(semexp_stage_${name} PUBLIC semexp_app semexp_io semexp_db ${B_LIBS})
+  semexp_warnings(semexp_stage_${name})
+endfunction()
+
+semexp_stage_body(simulate SOURCES simulate.cc LIBS semexp_sensor semexp_world semexp_render)
+semexp_stage_body(segment SOURCES segment.cc LIBS semexp_segmentation)
+semexp_stage_body(annotate SOURCES annotate.cc LIBS semexp_cloud)
+semexp_stage_body(fuse SOURCES fuse.cc LIBS semexp_map)
+semexp_stage_body(explore SOURCES explore.cc
+  LIBS semexp_planner semexp_sensor semexp_segmentation semexp_cloud semexp_world semexp_render)
+semexp_stage_body(replay SOURCES replay.cc LIBS semexp_stage_explore semexp_planner)
+semexp_stage_body(metrics SOURCES metrics.cc LIBS semexp_metrics semexp_stage_fuse)
+semexp_stage_body(render SOURCES render.cc render_plots.cc LIBS semexp_render semexp_plot)
+semexp_stage_body(report SOURCES report.cc LIBS semexp_report)
+semexp_stage_body(audit SOURCES audit.cc audit_voxel.cc audit_flips.cc audit_object.cc
+  LIBS semexp_audit semexp_stage_fuse)
+semexp_stage_body(experiment SOURCES experiment.cc
+  LIBS yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,342 @@
+#include "pipeline/stages/experiment.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "pipeline/app/cli.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
+
+namespace semexp::stages {
+
+using namespace semexp::app;
+
+namespace {
+
+// Stages an experiment may run per run, in the only order that makes sense (DESIGN §1).
+const std::vector<std::string>& KnownStages() {
+  static const std::vector<std::string> kStages = {"explore", "simulate", "segment", "annotate",
+                                                   "fuse",    "replay",   "metrics", "render"};
+  return kStages;
+}
+
+bool IsName(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
+  });
+}
+
+// Options of one stage: key → values (one value, or several for a list option).
+using StageOptions = std::map<std::string, std::vector<std::string>>;
+
+StageOptions ReadStageOptions(const YAML::Node& node, const std::string& file,
+                              const std::string& field) {
+  StageOptions out;
+  if (!node || node.IsNull()) return out;
+  Require(node.IsMap(), file, field, "expected a mapping of option: value");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string where = field + "." + key;
+    Require(IsName(key), file, where, "expected an option name");
+    std::vector<std::string> values;
+    if (kv.second.IsSequence()) {
+      for (const auto& v : kv.second) {
+        Require(v.IsScalar(), file, where, "expected a list of scalars");
+        values.push_back(v.Scalar());
+      }
+    } else {
+      Require(kv.second.IsScalar(), file, where, "expected a scalar or a list of scalars");
+      values.push_back(kv.second.Scalar());
+    }
+    std::string option = key;
+    std::replace(option.begin(), option.end(), '_', '-');
+    out[option] = values;
+  }
+  return out;
+}
+
+std::string RequireString(const YAML::Node& root, const std::string& key, const std::string& file) {
+  const YAML::Node node = root[key];
+  Require(node && node.IsScalar() && !node.Scalar().empty(), file, key, "missing or not a string");
+  return node.Scalar();
+}
+
+void Append(std::vector<std::string>& args, const std::string& option,
+            const std::vector<std::string>& values) {
+  for (const std::string& v : values) {
+    args.push_back("--" + option);
+    args.push_back(v);
+  }
+}
+
+// Make sees whitespace, ':', '#', '$' and '%' in target names as syntax.
+void RequireMakeSafe(const fs::path& path) {
+  const std::string s = path.string();
+  Require(s.find_first_of(" \t\n:#$%=") == std::string::npos, s, "",
+          "path not usable in a makefile (whitespace or one of :#$%=)");
+}
+
+std::string MakeEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '$' ? std::string("$$") : std::string(1, c);
+  return out;
+}
+
+fs::path Stamp(const ExperimentRun& run, const std::string& stage) {
+  return run.dir / ".make" / (stage + ".ok");
+}
+
+// Rewrites `path` only when its content changes, so make sees a changed command as newer.
+void WriteIfChanged(const fs::path& path, const std::string& text) {
+  std::error_code ec;
+  if (fs::exists(path, ec) && ReadFile(path) == text) return;
+  fs::create_directories(path.parent_path(), ec);
+  WriteFileAtomic(path, text);
+}
+
+}  // namespace
+
+std::vector<int> ParseSeeds(const std::string& text) {
+  std::vector<int> seeds;
+  size_t begin = 0;
+  while (begin <= text.size()) {
+    const size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || item.empty() || value < 1) {
+      throw UsageError("--seeds", "expected N (seeds 1..N) or a list like 1,4,7 of seeds >= 1");
+    }
+    seeds.push_back(value);
+    begin = end + 1;
+  }
+  if (seeds.size() == 1 && text.find(',') == std::string::npos) {
+    const int n = seeds.front();
+    seeds.clear();
+    for (int s = 1; s <= n; ++s) seeds.push_back(s);
+  }
+  return seeds;
+}
+
+Experiment LoadExperiment(const fs::path& file, const ExperimentOptions& options) {
+  const std::string f = file.string();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(f);
+  } catch (const YAML::BadFile&) {
+    throw Error(f, "", "cannot read");
+  } catch (const YAML::Exception& e) {
+    throw Error(f, "line " + std::to_string(e.mark.line + 1), e.msg);
+  }
+  Require(root.IsMap(), f, "", "expected a YAML mapping");
+  static const std::set<std::string> kKeys = {"format", "name",   "world",
+                                              "seeds",  "stages", "configurations"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    Require(kKeys.count(key) != 0, f, key, "unknown key");
+  }
+  Require(RequireString(root, "format", f) == "semexp-experiment/1", f, "format",
+          "expected semexp-experiment/1");
+  Experiment ex;
+  ex.file = file;
+  ex.name = RequireString(root, "name", f);
+  Require(IsName(ex.name), f, "name", "expected [A-Za-z0-9_-]+");
+  ex.world = RequireString(root, "world", f);
+
+  if (options.seeds.empty()) {
+    const YAML::Node seeds = root["seeds"];
+    Require(seeds && seeds.IsSequence() && seeds.size() > 0, f, "seeds",
+            "expected a non-empty list of seeds");
+    for (size_t i = 0; i < seeds.size(); ++i) {
+      int s = 0;
+      try {
+        s = seeds[i].as<int>();
+      } catch (const YAML::Exception&) {
+        s = 0;
+      }
+      Require(s >= 1, f, "seeds[" + std::to_string(i) + "]", "expected an integer >= 1");
+      ex.seeds.push_back(s);
+    }
+  } else {
+    ex.seeds = options.seeds;
+  }
+
+  // The common stage list and its options, in file order.
+  const YAML::Node stages = root["stages"];
+  Require(stages && stages.IsMap() && stages.size() > 0, f, "stages",
+          "expected a mapping of stage: options");
+  std::vector<std::pair<std::string, StageOptions>> common;
+  size_t last_rank = 0;
+  for (const auto& kv : stages) {
+    const std::string stage = kv.first.as<std::string>();
+    const auto& known = KnownStages();
+    const auto it = std::find(known.begin(), known.end(), stage);
+    Require(it != known.end(), f, "stages." + stage,
+            "unknown stage (expected explore, simulate, segment, annotate, fuse, replay, metrics "
+            "or render)");
+    const size_t rank = static_cast<size_t>(it - known.begin());
+    Require(common.empty() || rank > last_rank, f, "stages." + stage,
+            "out of order (explore|simulate, segment, annotate, fuse, replay, metrics, render)");
+    last_rank = rank;
+    common.emplace_back(stage, ReadStageOptions(kv.second, f, "stages." + stage));
+  }
+  Require(common.front().first == "explore" || common.front().first == "simulate", f, "stages",
+          "the first stage must be explore or simulate (it makes the flight)");
+
+  const YAML::Node configs = root["configurations"];
+  Require(configs && configs.IsSequence() && configs.size() > 0, f, "configurations",
+          "expected a non-empty list");
+  std::set<std::string> names;
+  for (size_t c = 0; c < configs.size(); ++c) {
+    const std::string where = "configurations[" + std::to_string(c) + "]";
+    const YAML::Node config = configs[c];
+    Require(config.IsMap(), f, where, "expected a mapping");
+    const YAML::Node name_node = config["name"];
+    Require(name_node && name_node.IsScalar() && IsName(name_node.Scalar()), f, where + ".name",
+            "missing or not [A-Za-z0-9_-]+");
+    const std::string name = name_node.Scalar();
+    Require(names.insert(name).second, f, where + ".name",
+            "duplicate configuration '" + name + "'");
+    std::map<std::string, StageOptions> overrides;
+    for (const auto& kv : config) {
+      const std::string key = kv.first.as<std::string>();
+      if (key == "name") continue;
+      const bool listed =
+          std::any_of(common.begin(), common.end(), [&](const auto& s) { return s.first == key; });
+      Require(listed, f, where + "." + key, "not a stage of this experiment's `stages`");
+      overrides[key] = ReadStageOptions(kv.second, f, where + "." + key);
+    }
+    for (int seed : ex.seeds) {
+      ExperimentRun run;
+      run.configuration = name;
+      run.seed = seed;
+      run.dir = options.runs_root / ex.name / name / ("seed_" + std::to_string(seed));
+      for (const auto& [stage, base] : common) {
+        StageOptions merged = base;
+        for (const auto& [k, v] : overrides[stage]) merged[k] = v;
+        StageCommand cmd;
+        cmd.stage = stage;
+        cmd.args = {"--run", run.dir.string(), "--progress", "never"};
+        if (stage == "explore" || stage == "simulate") {
+          Require(merged.count("world") == 0, f, where, "the world is the experiment's `world`");
+          cmd.args.insert(cmd.args.end(), {"--world", ex.world.string()});
+        }
+        if (stage == "explore") {
+          Require(merged.count("seed") == 0, f, where + ".explore.seed",
+                  "seeds come from the experiment's `seeds`");
+          cmd.args.insert(cmd.args.end(), {"--seed", std::to_string(seed)});
+          if (merged.count("name") == 0) cmd.args.insert(cmd.args.end(), {"--name", name});
+        }
+        for (const auto& [k, v] : merged) Append(cmd.args, k, v);
+        run.stages.push_back(std::move(cmd));
+      }
+      ex.runs.push_back(std::move(run));
+    }
+  }
+  return ex;
+}
+
+std::string CommandLine(const fs::path& bin, const StageCommand& command) {
+  std::vector<std::string> words = {(bin / ("semexp-" + command.stage)).string()};
+  words.insert(words.end(), command.args.begin(), command.args.end());
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  return JoinCommandLine(static_cast<int>(argv.size()), argv.data());
+}
+
+StageCommand ReportCommand(const std::vector<Experiment>& experiments, const fs::path& report) {
+  StageCommand cmd;
+  cmd.stage = "report";
+  cmd.args = {"--out", report.string(), "--progress", "never"};
+  for (const Experiment& ex : experiments) {
+    for (const ExperimentRun& run : ex.runs) cmd.args.push_back(run.dir.string());
+  }
+  return cmd;
+}
+
+std::string GenerateMake(const std::vector<Experiment>& experiments,
+                         const GenerateOptions& options) {
+  RequireMakeSafe(options.bin);
+  std::string mk =
+      "# Generated by semexp-experiment: do not edit; regenerate from the experiment file(s).\n"
+      ".DELETE_ON_ERROR:\n.PHONY: all runs\n";
+  std::string all_stamps;
+  std::string rules;
+  for (const Experiment& ex : experiments) {
+    RequireMakeSafe(ex.world);
+    for (const ExperimentRun& run : ex.runs) {
+      RequireMakeSafe(run.dir);
+      std::string previous;
+      for (const StageCommand& cmd : run.stages) {
+        const fs::path stamp = Stamp(run, cmd.stage);
+        const fs::path cmd_file = run.dir / ".make" / (cmd.stage + ".cmd");
+        const std::string line = CommandLine(options.bin, cmd);
+        WriteIfChanged(cmd_file, line + "\n");
+        const std::string exe = (options.bin / ("semexp-" + cmd.stage)).string();
+        rules += stamp.string() + ": " + cmd_file.string() + " " + exe;
+        if (!previous.empty()) rules += " " + previous;
+        if (cmd.stage == "explore" || cmd.stage == "simulate") rules += " " + ex.world.string();
+        rules += "\n\t@echo 'semexp [" + ex.name + "] " + run.configuration + " seed " +
+                 std::to_string(run.seed) + ": " + cmd.stage + "'\n";
+        rules += "\t@" + MakeEscape(line) + "\n\t@touch $@\n";
+        previous = stamp.string();
+      }
+      all_stamps += " " + previous;
+    }
+  }
+  if (options.report.empty()) {
+    mk += "all: runs\n";
+  } else {
+    RequireMakeSafe(options.report);
+    const StageCommand report = ReportCommand(experiments, options.report);
+    const fs::path cmd_file = options.report / ".make" / "report.cmd";
+    const std::string line = CommandLine(options.bin, report);
+    WriteIfChanged(cmd_file, line + "\n");
+    const fs::path index = options.report / "index.html";
+    mk += "all: " + index.string() + "\n";
+    rules += index.string() + ": " + cmd_file.string() + " " +
+             (options.bin / "semexp-report").string() + all_stamps + "\n\t@echo 'semexp: report " +
+             options.report.string() + "'\n\t@" + MakeEscape(line) + "\n\t@touch $@\n";
+  }
+  mk += "runs:" + all_stamps + "\n" + rules;
+  return mk;
+}
+
+std::string GenerateJson(const std::vector<Experiment>& experiments,
+                         const GenerateOptions& options) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const Experiment& ex : experiments) {
+    for (const ExperimentRun& run : ex.runs) {
+      nlohmann::json commands = nlohmann::json::array();
+      for (const StageCommand& cmd : run.stages) {
+        nlohmann::json argv = {(options.bin / ("semexp-" + cmd.stage)).string()};
+        for (const std::string& a : cmd.args) argv.push_back(a);
+        commands.push_back(argv);
+      }
+      runs.push_back({{"experiment", ex.name},
+                      {"configuration", run.configuration},
+                      {"seed", run.seed},
+                      {"dir", run.dir.string()},
+                      {"commands", commands}});
+    }
+  }
+  nlohmann::json out = {{"format", "semexp-jobs/1"}, {"runs", runs}};
+  if (!options.report.empty()) {
+    const StageCommand report = ReportCommand(experiments, options.report);
+    nlohmann::json argv = {(options.bin / "semexp-report").string()};
+    for (const std::string& a : report.args) argv.push_back(a);
+    out["report"] = argv;
+  }
+  return out.dump(2) + "\n";
+}
+
+}  // namespace semexp::stages

@@ -1,0 +1,306 @@
+#include "pipeline/stages/explore.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <system_error>
+#include <vector>
+
+#include "pipeline/app/records.h"
+#include "pipeline/app/stage.h"
+#include "pipeline/cloud/cloud.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
+#include "pipeline/core/progress.h"
+#include "pipeline/core/random.h"
+#include "pipeline/db/database.h"
+#include "pipeline/io/flight.h"
+#include "pipeline/io/pcd.h"
+#include "pipeline/io/trajectory.h"
+#include "pipeline/io/map_io.h"
+#include "pipeline/planner/gains.h"
+#include "pipeline/planner/visibility.h"
+#include "pipeline/render/renderer.h"
+#include "pipeline/segmentation/noise_model.h"
+#include "pipeline/segmentation/synthetic.h"
+#include "pipeline/sensor/sensor_frame.h"
+#include "pipeline/world/world.h"
+
+namespace semexp::stages {
+
+using namespace semexp::planner;  // the algorithms this stage runs
+
+namespace {
+
+// Every occupied voxel labelled with at least `threshold` confidence (DESIGN §5 termination).
+bool AllLabelled(const map::SemanticOcTree& tree, double threshold) {
+  size_t occupied = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    ++occupied;
+    if (it->label == 0 || it->confidence < threshold) return false;
+  }
+  return occupied > 0;
+}
+
+// One planning iteration as the planner log records it.
+struct PlanRecord {
+  int iteration = 0;
+  Plan plan;
+  View flown;
+  double plan_seconds = 0;
+  double path_length = 0;
+};
+
+// Inside the caller's transaction: the planner log is replaced only when the whole run succeeds,
+// so a failed or killed explore leaves the previous log as it was.
+void RecordPlan(db::Database& database, int64_t run_id, const PlanRecord& r,
+                const std::string& utility) {
+  const Plan& plan = r.plan;
+  database
+      .Prepare(
+          "INSERT INTO iterations (iteration, stage_run_id, x, y, z, yaw, gain, tree_size,"
+          " plan_seconds, path_length, utility) VALUES (?,?,?,?,?,?,?,?,?,?,?)")
+      .Run(r.iteration, run_id, r.flown.position_W.x(), r.flown.position_W.y(),
+           r.flown.position_W.z(), r.flown.yaw,
+           plan.nodes[static_cast<size_t>(plan.best)].branch_gain,
+           static_cast<int>(plan.nodes.size()), r.plan_seconds, r.path_length, utility);
+  auto insert = database.Prepare(
+      "INSERT INTO candidates (iteration, node, parent, x, y, z, yaw, gain, branch_gain, chosen,"
+      " stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  for (size_t i = 0; i < plan.nodes.size(); ++i) {
+    const TreeNode& n = plan.nodes[i];
+    insert.Run(r.iteration, static_cast<int>(i),
+               n.parent < 0 ? std::optional<int>() : std::optional<int>(n.parent),
+               n.view.position_W.x(), n.view.position_W.y(), n.view.position_W.z(), n.view.yaw,
+               n.gain, n.branch_gain, static_cast<int>(i) == plan.best ? 1 : 0, run_id);
+  }
+}
+
+}  // namespace
+
+void ExploreOptions::Check() {
+  if (world.empty()) throw UsageError("--world", "is required");
+  if (!ParseUtility(utility)) {
+    throw UsageError("--utility",
+                     "unknown utility '" + utility +
+                         "' (volumetric, pure_entropy, average_entropy, "
+                         "occlusion_aware, unobserved_voxels, svv, svoi, svoi_person)");
+  }
+  if (!ParseEvaluator(evaluator)) {
+    throw UsageError("--evaluator", "expected raycast or exhaustive, got '" + evaluator + "'");
+  }
+  if (iterations < 0) throw UsageError("--iterations", "expected >= 0");
+  if (spin_steps < 1) throw UsageError("--spin-steps", "expected >= 1");
+  if (width <= 0 || height <= 0) throw UsageError("--width", "expected a positive image size");
+  if (!(hfov_deg > 0 && hfov_deg < 180)) throw UsageError("--hfov", "expected 0 < hfov < 180");
+  if (!(clip_near > 0 && clip_far > clip_near && clip_far * 5000 <= 65535)) {
+    throw UsageError("--clip-far", "expected 0 < clip-near < clip-far <= 13.1");
+  }
+  if (!(frame_period > 0)) throw UsageError("--frame-period", "expected > 0");
+  if (threads < 1 || threads > 64) throw UsageError("--threads", "expected 1 to 64");
+  integrator.threads = threads;
+  map::ApplyFusionAndCompat(fusion, compat, integrator);
+  utility_params.seed_code = compat == "seed-code";  // the authors' utilities too
+  view.Check();
+  planner.Check();
+  utility_params.Check();
+  integrator.Check();
+}
+
+void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
+  cli.add_option("--world", o.world, "World JSON (data/worlds/*.json)")->required();
+  cli.add_option("--utility", o.utility,
+                 "volumetric | pure_entropy | average_entropy | occlusion_aware | "
+                 "unobserved_voxels | svv | svoi | svoi_person");
+  cli.add_option("--name", o.name,
+                 "Configuration name in reports (runs of one name are seeds of one row; "
+                 "default: the utility)");
+  cli.add_option("--interest", o.interest, "SVOI interest classes by name (default: all)")
+      ->delimiter(',');
+  cli.add_option("--iterations", o.iterations, "Planning iterations after the take-off turn");
+  cli.add_option("--seed", o.seed, "The run's seed (planner sampling)");
+  cli.add_option("--evaluator", o.evaluator, "Gain evaluator: raycast | exhaustive");
+  cli.add_option("--hfov-view", o.view.hfov_deg, "Planner view: horizontal FOV (degrees)");
+  cli.add_option("--vfov-view", o.view.vfov_deg, "Planner view: vertical FOV (degrees)");
+  cli.add_option("--gain-range", o.view.range, "Planner view: gain range (m)");
+  cli.add_option("--alpha", o.utility_params.alpha, "SVV/SVOI weight of unknown voxels");
+  cli.add_option("--beta", o.utility_params.beta, "SVV/SVOI weight of semantic voxels");
+  cli.add_option("--confidence-threshold", o.utility_params.confidence_threshold,
+                 "SVV low-confidence threshold; also the 'all labelled' termination");
+  cli.add_option("--visits-threshold", o.utility_params.visits_threshold,
+                 "SVOI counts interest voxels visited fewer times");
+  cli.add_option("--lambda", o.utility_params.lambda, "Branch gain discount exp(-lambda d)");
+  cli.add_option("--min-nodes", o.planner.min_nodes, "RRT: grow at least this many nodes (N_max)");
+  cli.add_option("--max-nodes", o.planner.max_nodes, "RRT: give up after this many (N_TOL)");
+  cli.add_option("--extension-range", o.planner.extension_range, "RRT: longest edge (m)");
+  cli.add_option("--collision-box", o.planner.collision_box, "RRT: box swept along edges (m)");
+  cli.add_option("--max-samples", o.planner.max_samples, "RRT: sampling attempts per plan");
+  cli.add_option("--fusion", o.fusion, "The loop's semantic fusion: max | bayes");
+  cli.add_option("--resolution", o.integrator.resolution, "Map voxel edge (m)");
+  cli.add_option("--max-range", o.integrator.max_range, "Sensor range for mapping (m)");
+  cli.add_option("--carve-range", o.integrator.carve_range, "Free space carved up to (m)");
+  cli.add_option("--compat", o.compat, "none | seed-code (the authors' utilities and map)");
+  cli.add_option("--spin-steps", o.spin_steps, "Take-off: views turning on the spot");
+  cli.add_option("--width", o.width, "Image width in pixels");
+  cli.add_option("--height", o.height, "Image height in pixels");
+  cli.add_option("--hfov", o.hfov_deg, "Camera horizontal FOV (degrees)");
+  cli.add_option("--clip-near", o.clip_near, "Nearest surface the sensor sees (m)");
+  cli.add_option("--clip-far", o.clip_far, "Farthest surface the sensor sees (m)");
+  cli.add_option("--segment-seed", o.segment_seed,
+                 "Synthetic segmentation seed (= semexp-segment --seed)");
+  cli.add_option("--noise-model", o.noise_model,
+                 "Synthetic segmentation noise model (default data/segmentation/synthetic.yaml)");
+  cli.add_option("--frame-period", o.frame_period, "Seconds between frames");
+  cli.add_option("--threads", o.threads,
+                 "Threads for fusion and gain evaluation (results identical for any count)");
+}
+
+void RunExplore(ExploreOptions options, app::StageContext& ctx) {
+  const world::World world = world::LoadWorld(options.world);
+  const LabelSet labels = LabelSet::LoadNamed(world.label_set);
+  {
+    // Utility and interest classes against the world's label set: before any work.
+    const UtilityParams named = MakeUtilityParams(options.utility, options.interest, labels);
+    options.utility_params.interest_labels = named.interest_labels;
+  }
+  const Utility utility = UtilityFromName(options.utility);
+  options.integrator.num_classes = static_cast<int>(labels.size());
+  options.integrator.Check();
+  ctx.run->AddArtifact(db::Role::kIn, options.world);
+  // The run keeps its world (replay and metrics need nothing outside the run directory); it is
+  // written only with the flight, so a failed explore leaves the previous one.
+  const std::string world_text = ReadFile(options.world);
+
+  const std::string noise_path =
+      options.noise_model.empty() ? segmentation::DefaultNoiseModelPath() : options.noise_model;
+  const segmentation::NoiseModel noise = segmentation::LoadNoiseModel(noise_path, labels);
+  ctx.run->AddArtifact(db::Role::kIn, noise_path);
+
+  PinholeCamera camera = PinholeCamera::FromHorizontalFov(
+      options.width, options.height, options.hfov_deg * std::numbers::pi / 180.0);
+  camera.max_range = options.integrator.max_range;
+  render::Renderer renderer(camera.width, camera.height);
+  renderer.SetScene(world::Triangulate(world));
+
+  map::SemanticOcTree tree(options.integrator.resolution);
+  map::Integrator integrator(tree, options.integrator);
+  const cloud::AnnotateOptions annotate;  // semexp-annotate's defaults
+
+  StagingDir staging(ctx.run_dir / "flight");
+  io::Flight header;
+  header.camera = camera;
+  header.label_set = world.label_set;
+  header.world = world.name;
+  header.has_iterations = true;
+  io::FlightWriter writer(staging.path(), header);
+  size_t frame_index = 0;
+
+  // Render, record and map one view exactly as the offline chain will see it again.
+  auto capture = [&](const View& view, int iteration) {
+    const Transform T_W_C = io::RoundTripTum(CameraFromYaw(view.position_W, view.yaw));
+    io::FlightFrame frame;
+    frame.time = static_cast<double>(frame_index) * options.frame_period;
+    frame.timestamp = io::FormatTimestamp(frame.time);
+    frame.T_W_C = T_W_C;
+    frame.iteration = iteration;
+    ++frame_index;
+    const sensor::SensorFrame sensed = sensor::EncodeView(
+        renderer.Render(camera, T_W_C, options.clip_near, options.clip_far), camera);
+    const segmentation::FrameSegmentation seg = segmentation::SegmentSynthetic(
+        noise, camera, sensed.labels, sensed.depth,
+        segmentation::FrameSeed(options.segment_seed, frame.timestamp));
+    integrator.Integrate(cloud::Backproject(camera, T_W_C, sensed.depth, &seg, annotate), nullptr);
+    writer.AddFrame(frame, sensed.rgb, sensed.depth, &sensed.labels, &sensed.instances);
+  };
+
+  const int64_t run_id = ctx.run->id();
+  std::vector<PlanRecord> log;
+  View current{world.start_position, world.start_yaw};
+  for (int k = 0; k < options.spin_steps; ++k) {
+    capture({current.position_W, current.yaw + 2 * std::numbers::pi * k / options.spin_steps}, 0);
+  }
+
+  const Rrt rrt(tree, world.bounds, options.planner);
+  const Evaluator evaluator = EvaluatorFromName(options.evaluator);
+  std::vector<View> reseed;
+  std::string reason = "iterations";
+  int last_recorded = 0;
+  Progress progress("explore", static_cast<size_t>(options.iterations), ctx.progress);
+  for (int it = 1; it <= options.iterations; ++it) {
+    std::mt19937_64 rng(StreamSeed(options.seed, static_cast<uint64_t>(it)));
+    const auto start = std::chrono::steady_clock::now();
+    const Visibility visibility(tree, world.bounds, options.view, evaluator, {}, options.threads);
+    const Plan plan =
+        rrt.Grow(current, reseed,
+                 UtilityGains(visibility, utility, options.utility_params, tree.getResolution()),
+                 options.utility_params, rng);
+    const double plan_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!plan.found || plan.branch.size() < 2) {
+      reason = "no_gain";
+      break;
+    }
+    const View target = plan.nodes[static_cast<size_t>(plan.branch[1])].view;
+    reseed.clear();
+    for (size_t b = 2; b < plan.branch.size(); ++b) {
+      reseed.push_back(plan.nodes[static_cast<size_t>(plan.branch[b])].view);
+    }
+    log.push_back(
+        {it, plan, target, plan_seconds, (target.position_W - current.position_W).norm()});
+    last_recorded = it;
+    current = target;
+    capture(current, it);
+    progress.Tick();
+    if (AllLabelled(tree, options.utility_params.confidence_threshold)) {
+      reason = "labelled";
+      break;
+    }
+  }
+  progress.Done();
+
+  // Everything is written under temporary names first; the database (planner log, frames) and
+  // then the files are replaced only once the whole run has succeeded.
+  writer.Finish();
+  const fs::path map_dir = ctx.run_dir / "map";
+  EnsureWritableDir(map_dir);
+  const fs::path final_map = map_dir / "explore_final.ot";
+  const fs::path tmp = map_dir / (".explore_final.ot.tmp-" + std::to_string(::getpid()));
+  struct RemoveUnlessPublished {
+    const fs::path& path;
+    ~RemoveUnlessPublished() {
+      std::error_code ignored;
+      fs::remove(path, ignored);  // a no-op once renamed
+    }
+  } tmp_guard{tmp};
+  io::WriteSemanticTree(tree, tmp);
+  {
+    db::Transaction tx(*ctx.db);
+    ctx.db->Exec("DELETE FROM iterations");  // a rerun replaces the planner log (cascades)
+    for (const PlanRecord& r : log) RecordPlan(*ctx.db, run_id, r, options.utility);
+    if (last_recorded > 0) {
+      ctx.db->Prepare("UPDATE iterations SET termination_reason = ? WHERE iteration = ?")
+          .Run(reason, last_recorded);
+    }
+    app::RecordFrames(*ctx.db, run_id, io::ReadFlight(staging.path()));
+    tx.Commit();
+  }
+  staging.Commit();
+  std::error_code ec;
+  fs::rename(tmp, final_map, ec);
+  if (ec) throw Error(final_map.string(), "", "cannot publish: " + ec.message());
+  WriteFileAtomic(ctx.run_dir / "world.json", world_text);
+
+  ctx.run->AddOutputsUnder(ctx.run_dir / "flight");
+  ctx.run->AddArtifact(db::Role::kOut, final_map);
+  ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "world.json");
+  ctx.Log(std::to_string(last_recorded) + " iterations (" + reason + "), " +
+          std::to_string(frame_index) + " frames, map " + final_map.string());
+}
+
+}  // namespace semexp::stages

@@ -1,0 +1,171 @@
+#include "pipeline/stages/fuse.h"
+
+#include <CLI/CLI.hpp>
+
+#include <array>
+#include <cstdio>
+
+#include "pipeline/app/recorded.h"
+#include "pipeline/app/stage.h"
+#include "pipeline/cloud/cloud.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
+#include "pipeline/core/labels.h"
+#include "pipeline/core/progress.h"
+#include "pipeline/db/database.h"
+#include "pipeline/io/flight.h"
+#include "pipeline/io/pcd.h"
+#include "pipeline/io/map_io.h"
+
+namespace semexp::stages {
+
+using namespace semexp::map;  // the algorithms this stage runs
+
+namespace {
+
+std::string SnapshotName(int iteration) {
+  std::array<char, 32> name{};
+  std::snprintf(name.data(), name.size(), "iter_%04d.ot", iteration);
+  return name.data();
+}
+
+void InsertUpdates(db::Database& database, int64_t stage_run_id, const io::FlightFrame& frame,
+                   const std::vector<VoxelUpdate>& updates) {
+  db::Transaction tx(database);
+  auto insert = database.Prepare(
+      "INSERT INTO voxel_updates (stage_run_id, frame, iteration, key_x, key_y, key_z,"
+      " observed_class, observed_conf, fused_class, fused_conf, visits, occupancy)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const VoxelUpdate& u : updates) {
+    insert.Run(stage_run_id, frame.timestamp, frame.iteration, static_cast<int>(u.key[0]),
+               static_cast<int>(u.key[1]), static_cast<int>(u.key[2]), u.observed_label - 1,
+               static_cast<double>(u.observed_confidence), u.fused_label - 1,
+               static_cast<double>(u.fused_confidence), static_cast<int>(u.visits),
+               static_cast<double>(u.occupancy));
+  }
+  tx.Commit();
+}
+
+}  // namespace
+
+void AddFuseOptions(CLI::App& cli, FuseOptions& opts) {
+  IntegratorOptions& o = opts.integrator;
+  cli.add_option("--fusion", opts.fusion, "Semantic fusion: max | bayes")
+      ->check(CLI::IsMember({"max", "bayes"}));
+  cli.add_option("--resolution", o.resolution, "Voxel edge in metres");
+  cli.add_option("--prob-hit", o.prob_hit, "Occupancy update of a surface voxel");
+  cli.add_option("--prob-miss", o.prob_miss, "Occupancy update of a voxel a ray passes");
+  cli.add_option("--clamp-min", o.clamp_min, "Lower occupancy clamp");
+  cli.add_option("--clamp-max", o.clamp_max, "Upper occupancy clamp");
+  cli.add_option("--occupancy-threshold", o.occupancy_threshold, "Occupied above this probability");
+  cli.add_option("--max-range", o.max_range, "Points farther than this (m) are not surfaces");
+  cli.add_option("--carve-range", o.carve_range, "Free space is carved up to this distance (m)");
+  cli.add_option("--carve-far-points", o.carve_far_points,
+                 "Rays of points beyond max-range carve free space (true|false)");
+  cli.add_option("--max-penalty", o.max_penalty, "Max fusion: confidence factor on disagreement");
+  cli.add_option("--bayes-floor", o.bayes_floor, "Bayes fusion: smallest per-class factor");
+  cli.add_option("--threads", o.threads,
+                 "Ray-tracing threads per frame (1-16; the map is identical for any count)");
+  cli.add_option("--snapshot-every", opts.snapshot_every,
+                 "Snapshot every N iterations (and after the last)");
+  cli.add_option("--history", opts.history, "Record voxel updates in run.db (true|false)");
+  cli.add_option("--compat", opts.compat,
+                 "none | seed-code (the authors' map: carve 3 m, far points ignored)")
+      ->check(CLI::IsMember({"none", "seed-code"}));
+}
+
+FuseOptions RecordedFuseOptions(db::Database& database, const fs::path& run_dir) {
+  const std::optional<nlohmann::json> recorded = app::RecordedOptionsJson(database, "fuse");
+  Require(recorded.has_value(), (run_dir / "run.db").string(), "stage_runs",
+          "no successful semexp-fuse run recorded (run semexp-fuse first)");
+  FuseOptions options;
+  CLI::App cli;
+  AddFuseOptions(cli, options);
+  app::ParseRecordedOptions(*recorded, cli, {}, run_dir / "run.db", "fuse");
+  options.Check();
+  return options;
+}
+
+void FuseOptions::Check() {
+  ApplyFusionAndCompat(fusion, compat, integrator);
+  if (snapshot_every < 1) throw UsageError("--snapshot-every", "expected >= 1");
+  integrator.Check();
+}
+
+void RunFuse(FuseOptions options, app::StageContext& ctx) {
+  const io::Flight flight = io::ReadFlight(ctx.run_dir / "flight");
+  const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
+  options.integrator.num_classes = static_cast<int>(labels.size());
+  options.integrator.Check();
+  const fs::path clouds_dir = ctx.run_dir / "clouds";
+  Require(fs::is_directory(clouds_dir), clouds_dir.string(), "",
+          "not found (run semexp-annotate first)");
+
+  // A previous fuse's history is replaced only when this one succeeds.
+  const int64_t run_id = ctx.run->id();
+  struct HistoryGuard {
+    db::Database& db;
+    int64_t run_id;
+    bool keep = false;
+    ~HistoryGuard() {
+      if (keep) return;
+      try {
+        db.Prepare("DELETE FROM voxel_updates WHERE stage_run_id = ?").Run(run_id);
+      } catch (...) {  // the stage is failing already; its run row says so
+      }
+    }
+  } guard{*ctx.db, run_id};
+
+  StagingDir staging(ctx.run_dir / "map");
+  const fs::path snapshots = staging.path() / "snapshots";
+  EnsureWritableDir(snapshots);
+
+  SemanticOcTree tree(options.integrator.resolution);
+  Integrator integrator(tree, options.integrator);
+  std::vector<VoxelUpdate> updates;
+  cloud::AnnotatedCloud cloud;  // reused: fresh memory per frame costs more than the read
+  Progress progress("fuse", flight.frames.size(), ctx.progress);
+  for (size_t i = 0; i < flight.frames.size(); ++i) {
+    const io::FlightFrame& frame = flight.frames[i];
+    const fs::path cloud_path = io::CloudPath(ctx.run_dir, frame.timestamp);
+    io::ReadCloud(cloud_path, cloud);
+    updates.clear();
+    try {
+      integrator.Integrate(cloud, options.history ? &updates : nullptr);
+    } catch (const Error& e) {
+      throw Error(cloud_path.string(), e.field(), e.message());
+    }
+    if (options.history) InsertUpdates(*ctx.db, run_id, frame, updates);
+    ctx.run->AddArtifact(db::Role::kIn, cloud_path);
+    const bool last_of_iteration =
+        i + 1 == flight.frames.size() || flight.frames[i + 1].iteration != frame.iteration;
+    const bool last = i + 1 == flight.frames.size();
+    if (last_of_iteration && (frame.iteration % options.snapshot_every == 0 || last)) {
+      io::WriteSemanticTree(tree, snapshots / SnapshotName(frame.iteration));
+    }
+    progress.Tick();
+  }
+  progress.Done();
+
+  io::WriteSemanticTree(tree, staging.path() / "map.ot");
+  io::WriteOccupancyBinary(tree, staging.path() / "map.bt");
+  io::WriteClassColorTree(tree, labels, staging.path() / "map_color.ot");
+  // explore_final.ot is semexp-explore's (the loop's own map, which this one must reproduce):
+  // replacing map/ keeps it.
+  const fs::path explore_final = ctx.run_dir / "map" / "explore_final.ot";
+  if (fs::exists(explore_final)) fs::copy_file(explore_final, staging.path() / "explore_final.ot");
+  staging.Commit();
+  ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "flight" / "flight.yaml");
+  for (const char* name : {"map.ot", "map.bt", "map_color.ot"}) {
+    ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "map" / name);
+  }
+  ctx.run->AddOutputsUnder(ctx.run_dir / "map" / "snapshots");
+
+  ctx.db->Prepare("DELETE FROM voxel_updates WHERE stage_run_id != ?").Run(run_id);
+  guard.keep = true;
+  ctx.Log("fused " + std::to_string(flight.frames.size()) + " frames into " +
+          (ctx.run_dir / "map" / "map.ot").string() + " (" + std::to_string(tree.size()) +
+          " nodes)");
+}
+
+}  // namespace semexp::stages

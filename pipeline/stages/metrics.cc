@@ -1,0 +1,256 @@
+#include "pipeline/stages/metrics.h"
+
+#include <array>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <set>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/cloud/cloud.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
+#include "pipeline/core/labels.h"
+#include "pipeline/core/progress.h"
+#include "pipeline/db/database.h"
+#include "pipeline/io/flight.h"
+#include "pipeline/io/pcd.h"
+#include "pipeline/stages/fuse.h"
+#include "pipeline/map/integrator.h"
+
+namespace semexp::stages {
+
+using namespace semexp::metrics;  // the algorithms this stage runs
+
+namespace {
+
+// One iteration's map state, measured.
+struct IterationResult {
+  int iteration = 0;
+  double coverage_bounds = 0;
+  MapMetrics metrics;
+};
+
+// Exact text of a double (round-trips), or "" for nullopt.
+std::string Num(std::optional<double> v) {
+  if (!v) return "";
+  std::array<char, 32> s{};
+  std::snprintf(s.data(), s.size(), "%.17g", *v);
+  return s.data();
+}
+
+// Fuses the flight's clouds frame by frame, calling `done(iteration, tree)` after the last frame
+// of every iteration.
+void Refuse(const io::Flight& flight, const map::IntegratorOptions& integrator_options,
+            app::StageContext& ctx, const std::string& pass,
+            const std::function<void(int, const map::SemanticOcTree&)>& done) {
+  map::SemanticOcTree tree(integrator_options.resolution);
+  map::Integrator integrator(tree, integrator_options);
+  cloud::AnnotatedCloud cloud;
+  Progress progress(pass, flight.frames.size(), ctx.progress);
+  for (size_t i = 0; i < flight.frames.size(); ++i) {
+    const fs::path path = io::CloudPath(ctx.run_dir, flight.frames[i].timestamp);
+    io::ReadCloud(path, cloud);
+    try {
+      integrator.Integrate(cloud, nullptr);
+    } catch (const Error& e) {
+      throw Error(path.string(), e.field(), e.message());
+    }
+    if (i + 1 == flight.frames.size() ||
+        flight.frames[i + 1].iteration != flight.frames[i].iteration) {
+      done(flight.frames[i].iteration, tree);
+    }
+    progress.Tick();
+  }
+  progress.Done();
+}
+
+std::string ClassName(const LabelSet& labels, int id) {
+  return labels.Contains(id) ? labels.at(id).name : std::to_string(id);
+}
+
+void WriteCsvs(const fs::path& dir, const std::vector<IterationResult>& results,
+               const std::set<int>& classes, const world::World* world, const LabelSet& labels) {
+  std::string it =
+      "iteration,coverage_bounds,coverage_observable,free,occupied_unlabelled,"
+      "occupied_low_conf,occupied_high_conf,unknown,label_accuracy\n";
+  std::string cl = "iteration,class_id,class_name,occupied_voxels,iou\n";
+  std::string ob =
+      "iteration,object_id,name,class_id,surface_voxels,occupied_with_class,detected,"
+      "sufficiently_labelled\n";
+  for (const IterationResult& r : results) {
+    const MapMetrics& m = r.metrics;
+    const std::string i = std::to_string(r.iteration) + ",";
+    it += i + Num(r.coverage_bounds) + "," + Num(m.coverage_observable) + "," +
+          std::to_string(m.counts.free) + "," + std::to_string(m.counts.occupied_unlabelled) + "," +
+          std::to_string(m.counts.occupied_low_confidence) + "," +
+          std::to_string(m.counts.occupied_high_confidence) + "," +
+          std::to_string(m.counts.unknown) + "," + Num(m.label_accuracy) + "\n";
+    for (int c : classes) {
+      const auto found = m.classes.find(c);
+      const ClassMetrics cm = found == m.classes.end() ? ClassMetrics{} : found->second;
+      cl += i + std::to_string(c) + "," + ClassName(labels, c) + "," +
+            std::to_string(cm.occupied_voxels) + "," + Num(world ? cm.iou : std::nullopt) + "\n";
+    }
+    for (size_t o = 0; o < m.objects.size(); ++o) {
+      const ObjectMetrics& om = m.objects[o];
+      ob += i + std::to_string(world->objects[o].instance_id) + "," + world->objects[o].name + "," +
+            std::to_string(world->objects[o].class_id) + "," + std::to_string(om.surface_voxels) +
+            "," + std::to_string(om.occupied_with_class) + "," + (om.detected ? "1" : "0") + "," +
+            (om.sufficiently_labelled ? "1" : "0") + "\n";
+    }
+  }
+  WriteFileAtomic(dir / "iterations.csv", it);
+  WriteFileAtomic(dir / "classes.csv", cl);
+  WriteFileAtomic(dir / "objects.csv", ob);
+}
+
+void WriteDb(db::Database& database, int64_t run_id, const std::vector<IterationResult>& results,
+             const std::set<int>& classes, const world::World* world, const GroundTruth& gt) {
+  db::Transaction tx(database);
+  database.Exec(
+      "DELETE FROM object_metrics; DELETE FROM class_metrics; DELETE FROM iteration_metrics;"
+      " DELETE FROM objects;");
+  if (world != nullptr) {
+    auto insert = database.Prepare(
+        "INSERT INTO objects (id, name, class_id, class_name, surface_voxels, stage_run_id)"
+        " VALUES (?,?,?,?,?,?)");
+    for (size_t o = 0; o < world->objects.size(); ++o) {
+      const world::Object& obj = world->objects[o];
+      insert.Run(obj.instance_id, obj.name, obj.class_id, obj.class_name,
+                 static_cast<int64_t>(gt.object_surface_voxels[o]), run_id);
+    }
+  }
+  auto it = database.Prepare(
+      "INSERT INTO iteration_metrics (iteration, coverage_bounds, coverage_observable, free,"
+      " occupied_unlabelled, occupied_low_conf, occupied_high_conf, unknown, label_accuracy,"
+      " stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?)");
+  auto cl = database.Prepare(
+      "INSERT INTO class_metrics (iteration, class_id, occupied_voxels, iou, stage_run_id)"
+      " VALUES (?,?,?,?,?)");
+  auto ob = database.Prepare(
+      "INSERT INTO object_metrics (iteration, object_id, surface_voxels, occupied_with_class,"
+      " detected, sufficiently_labelled, stage_run_id) VALUES (?,?,?,?,?,?,?)");
+  for (const IterationResult& r : results) {
+    const MapMetrics& m = r.metrics;
+    it.Run(r.iteration, r.coverage_bounds, m.coverage_observable,
+           static_cast<int64_t>(m.counts.free), static_cast<int64_t>(m.counts.occupied_unlabelled),
+           static_cast<int64_t>(m.counts.occupied_low_confidence),
+           static_cast<int64_t>(m.counts.occupied_high_confidence),
+           static_cast<int64_t>(m.counts.unknown), m.label_accuracy, run_id);
+    for (int c : classes) {
+      const auto found = m.classes.find(c);
+      const ClassMetrics cm = found == m.classes.end() ? ClassMetrics{} : found->second;
+      cl.Run(r.iteration, c, static_cast<int64_t>(cm.occupied_voxels),
+             world ? cm.iou : std::nullopt, run_id);
+    }
+    for (size_t o = 0; o < m.objects.size(); ++o) {
+      const ObjectMetrics& om = m.objects[o];
+      ob.Run(r.iteration, world->objects[o].instance_id, static_cast<int64_t>(om.surface_voxels),
+             static_cast<int64_t>(om.occupied_with_class), om.detected ? 1 : 0,
+             om.sufficiently_labelled ? 1 : 0, run_id);
+    }
+  }
+  tx.Commit();
+}
+
+}  // namespace
+
+void MetricsOptions::Check() const {
+  if (!(thresholds.confidence >= 0 && thresholds.confidence <= 1)) {
+    throw UsageError("--confidence-threshold", "expected a value in [0, 1]");
+  }
+  if (thresholds.visits < 1) throw UsageError("--visits-threshold", "expected >= 1");
+  if (thresholds.min_detected_voxels < 1) {
+    throw UsageError("--min-detected-voxels", "expected >= 1");
+  }
+}
+
+void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
+  const fs::path flight_dir = ctx.run_dir / "flight";
+  Require(fs::is_directory(flight_dir), flight_dir.string(), "",
+          "not found (run semexp-explore or semexp-simulate first)");
+  const io::Flight flight = io::ReadFlight(flight_dir);
+  const fs::path clouds_dir = ctx.run_dir / "clouds";
+  Require(fs::is_directory(clouds_dir), clouds_dir.string(), "",
+          "not found (run semexp-annotate first)");
+  Require(!flight.frames.empty(), flight_dir.string(), "", "no frames");
+  const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
+  // The map is measured as the run's fuse built it: same options, same frames.
+  map::IntegratorOptions integrator = RecordedFuseOptions(*ctx.db, ctx.run_dir).integrator;
+  integrator.num_classes = static_cast<int>(labels.size());
+  integrator.Check();
+
+  const fs::path world_path =
+      options.world.empty() ? ctx.run_dir / "world.json" : fs::path(options.world);
+  std::unique_ptr<world::World> world;
+  if (!options.world.empty() || fs::exists(world_path)) {
+    world = std::make_unique<world::World>(world::LoadWorld(world_path));
+  } else {
+    ctx.Log("no world (" + world_path.string() +
+            " not found): no ground truth; coverage is over the final map's bounding box, all of "
+            "it counted observable; no objects, label accuracy or IoU");
+  }
+
+  GroundTruth gt;
+  world::Aabb box;
+  if (world) {
+    box = world->bounds;
+    gt = BuildGroundTruth(*world, integrator.resolution);
+  } else {
+    Refuse(flight, integrator, ctx, "metrics (bounds)", [&](int, const map::SemanticOcTree& t) {
+      if (t.getRoot() == nullptr) return;
+      double x0, y0, z0, x1, y1, z1;
+      t.getMetricMin(x0, y0, z0);
+      t.getMetricMax(x1, y1, z1);
+      box = world::Aabb();
+      box.Extend({x0, y0, z0});
+      box.Extend({x1, y1, z1});
+    });
+    gt.grid = VoxelGrid::Of(box, integrator.resolution);
+  }
+
+  std::vector<IterationResult> results;
+  std::set<int> classes;
+  if (world) {
+    for (const world::Object& obj : world->objects) classes.insert(obj.class_id);
+  }
+  Refuse(flight, integrator, ctx, "metrics", [&](int iteration, const map::SemanticOcTree& t) {
+    IterationResult r;
+    r.iteration = iteration;
+    r.metrics = Measure(t, gt, world.get(), options.thresholds);
+    r.coverage_bounds = r.metrics.counts.coverage();
+    for (const auto& [c, cm] : r.metrics.classes) {
+      if (cm.occupied_voxels > 0) classes.insert(c);
+    }
+    results.push_back(std::move(r));
+  });
+  for (size_t i = 0; i < flight.frames.size(); ++i) {
+    ctx.run->AddArtifact(db::Role::kIn, io::CloudPath(ctx.run_dir, flight.frames[i].timestamp));
+  }
+  ctx.run->AddArtifact(db::Role::kIn, flight_dir / "flight.yaml");
+  if (world) ctx.run->AddArtifact(db::Role::kIn, world_path);
+
+  StagingDir staging(ctx.run_dir / "metrics");
+  WriteCsvs(staging.path(), results, classes, world.get(), labels);
+  WriteDb(*ctx.db, ctx.run->id(), results, classes, world.get(), gt);
+  staging.Commit();
+  for (const char* name : {"iterations.csv", "classes.csv", "objects.csv"}) {
+    ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "metrics" / name);
+  }
+  const IterationResult& last = results.back();
+  uint64_t detected = 0;
+  uint64_t sufficient = 0;
+  for (const ObjectMetrics& om : last.metrics.objects) {
+    detected += om.detected ? 1 : 0;
+    sufficient += om.sufficiently_labelled ? 1 : 0;
+  }
+  std::array<char, 64> coverage{};
+  std::snprintf(coverage.data(), coverage.size(), "%.1f %% (bounds), %.1f %% (observable)",
+                100 * last.coverage_bounds, 100 * last.metrics.coverage_observable);
+  ctx.Log("measured " + std::to_string(results.size()) + " iterations: final coverage " +
+          coverage.data() + "; " + std::to_string(detected) + " objects detected, " +
+          std::to_string(sufficient) + " sufficiently labelled");
+}
+
+}  // namespace semexp::stages

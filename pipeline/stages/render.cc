@@ -1,0 +1,175 @@
+#include "pipeline/stages/render.h"
+
+#include <algorithm>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "pipeline/app/stage.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
+#include "pipeline/core/labels.h"
+#include "pipeline/core/progress.h"
+#include "pipeline/io/flight.h"
+#include "pipeline/io/image_io.h"
+#include "pipeline/io/map_io.h"
+#include "pipeline/stages/render_plots.h"
+#include "pipeline/render/scene.h"
+#include "pipeline/render/view.h"
+
+namespace semexp::stages {
+
+using namespace semexp::render;  // the algorithms this stage runs
+
+namespace {
+
+constexpr Rgb kPathColor = {20, 20, 20};        // flown path: near black
+constexpr Rgb kViewpointColor = {230, 30, 30};  // viewpoint arrows: red
+constexpr double kPathThickness = 0.004;        // of the scene diagonal
+constexpr double kArrowLength = 0.035;          // of the scene diagonal
+constexpr double kArrowThickness = 0.004;       // of the scene diagonal
+
+// One figure to draw: a map file, the last iteration whose frames it shows, the
+// PNG name.
+struct Figure {
+  fs::path map;
+  int last_iteration = 0;
+  std::string png;
+};
+
+Bounds OccupiedBounds(const map::SemanticOcTree& tree) {
+  Bounds b;
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * it.getSize());
+    b.Extend(centre - half);
+    b.Extend(centre + half);
+  }
+  return b;
+}
+
+std::vector<Figure> ListFigures(const fs::path& map_dir, int last_iteration) {
+  std::vector<Figure> figures = {{map_dir / "map.ot", last_iteration, "map.png"}};
+  const fs::path snapshots = map_dir / "snapshots";
+  if (!fs::is_directory(snapshots)) return figures;
+  std::vector<Figure> found;
+  for (const auto& entry : fs::directory_iterator(snapshots)) {
+    const std::string name = entry.path().filename().string();
+    // iter_NNNN.ot
+    if (name.size() != 12 || name.rfind("iter_", 0) != 0 || entry.path().extension() != ".ot") {
+      continue;
+    }
+    const std::string digits = name.substr(5, 4);
+    if (!std::all_of(digits.begin(), digits.end(),
+                     [](char ch) { return ch >= '0' && ch <= '9'; })) {
+      continue;
+    }
+    found.push_back({entry.path(), std::stoi(digits), "snapshot_" + name.substr(0, 9) + ".png"});
+  }
+  std::sort(found.begin(), found.end(),
+            [](const Figure& a, const Figure& b) { return a.png < b.png; });
+  figures.insert(figures.end(), found.begin(), found.end());
+  return figures;
+}
+
+// The run directory's own name (runs are usually named after their configuration), for titles.
+std::string RunName(const fs::path& run_dir) {
+  fs::path p = fs::absolute(run_dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();  // "runs/svoi/"
+  return p.filename().string();
+}
+
+}  // namespace
+
+void RenderOptions::Check() const {
+  if (view != "oblique" && view != "top") {
+    throw UsageError("--view", "expected oblique or top, got '" + view + "'");
+  }
+  if (width < 16 || width > 8192) throw UsageError("--width", "expected 16..8192");
+  if (height < 16 || height > 8192) throw UsageError("--height", "expected 16..8192");
+}
+
+void RunRender(const RenderOptions& options, app::StageContext& ctx) {
+  options.Check();
+  const fs::path map_dir = ctx.run_dir / "map";
+  const fs::path map_path = map_dir / "map.ot";
+  Require(fs::is_regular_file(map_path), map_path.string(), "",
+          "cannot open map (run semexp-fuse first)");
+  const io::Flight flight = io::ReadFlight(ctx.run_dir / "flight");
+  const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
+  const int last_iteration = flight.frames.empty() ? 0 : flight.frames.back().iteration;
+  std::vector<Figure> figures = ListFigures(map_dir, last_iteration);
+  if (!options.snapshots) figures.resize(1);
+  // Read before rendering, so a run without metrics fails at once.
+  std::optional<RunMetrics> metrics;
+  if (options.plots) metrics = ReadRunMetrics(*ctx.db, ctx.run_dir / "run.db");
+
+  // One camera for every figure: the final map and the whole path, so snapshots
+  // compare.
+  std::unique_ptr<map::SemanticOcTree> final_map = io::ReadSemanticTree(map_path);
+  Bounds bounds = OccupiedBounds(*final_map);
+  if (options.path) {
+    for (const io::FlightFrame& f : flight.frames) bounds.Extend(f.T_W_C.translation());
+  }
+  const double diagonal = std::max(bounds.diagonal(), 1e-3);
+  if (options.path) {
+    for (const io::FlightFrame& f : flight.frames) {
+      bounds.Extend(f.T_W_C * Eigen::Vector3d(0, 0, kArrowLength * diagonal));
+    }
+  }
+  const FigureView view = FrameBox(options.view, bounds, options.width, options.height);
+
+  StagingDir staging(ctx.run_dir / "figures");
+  Renderer renderer(options.width, options.height);
+  Progress progress("render", figures.size(), ctx.progress);
+  for (const Figure& figure : figures) {
+    std::unique_ptr<map::SemanticOcTree> tree =
+        figure.map == map_path ? std::move(final_map) : io::ReadSemanticTree(figure.map);
+    TriangleSoup soup = MapSoup(*tree, labels);
+    if (options.path) {
+      std::vector<Eigen::Vector3d> points;
+      std::vector<Transform> poses;
+      for (const io::FlightFrame& f : flight.frames) {
+        if (f.iteration > figure.last_iteration) break;
+        points.push_back(f.T_W_C.translation());
+        poses.push_back(f.T_W_C);
+      }
+      soup.Append(PathSoup(points, kPathThickness * diagonal, kPathColor));
+      soup.Append(ViewpointSoup(poses, kArrowLength * diagonal, kArrowThickness * diagonal,
+                                kViewpointColor));
+    }
+    renderer.SetScene(soup);
+    const RenderedView rendered =
+        renderer.Render(view.camera, view.T_W_C, view.near_clip, view.far_clip);
+    io::WritePng(staging.path() / figure.png, OnWhite(rendered));
+    ctx.run->AddArtifact(db::Role::kIn, figure.map);
+    progress.Tick();
+  }
+  progress.Done();
+  std::vector<plot::Plot> plots;
+  if (metrics) {
+    plots = RunPlots(*metrics, labels, RunName(ctx.run_dir));
+    for (const plot::Plot& p : plots) {
+      try {
+        plot::WritePlot(staging.path() / "plots", p);
+      } catch (const Error& e) {
+        // Name the file where it would have been published, not the staging directory.
+        std::string file = e.file();
+        const std::string staged = staging.path().string();
+        if (file.rfind(staged, 0) == 0) {
+          file = staging.target().string() + file.substr(staged.size());
+        }
+        throw Error(file, e.field(), e.message());
+      }
+    }
+  }
+  staging.Commit();
+  ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "flight" / "flight.yaml");
+  ctx.run->AddOutputsUnder(ctx.run_dir / "figures");
+  ctx.Log("rendered " + std::to_string(figures.size()) + " figures and " +
+          std::to_string(plots.size()) + " plots into " + (ctx.run_dir / "figures").string());
+}
+
+}  // namespace semexp::stages

@@ -1,0 +1,233 @@
+#include "pipeline/stages/replay.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "pipeline/app/recorded.h"
+#include "pipeline/app/stage.h"
+#include "pipeline/cloud/cloud.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/labels.h"
+#include "pipeline/core/progress.h"
+#include "pipeline/core/random.h"
+#include "pipeline/db/database.h"
+#include "pipeline/io/flight.h"
+#include "pipeline/io/pcd.h"
+#include "pipeline/stages/explore.h"
+#include "pipeline/planner/gains.h"
+#include "pipeline/planner/visibility.h"
+#include "pipeline/world/world.h"
+
+namespace semexp::stages {
+
+using namespace semexp::planner;  // the algorithms this stage runs
+
+namespace {
+
+// The options the run's last successful explore recorded, parsed by explore's own CLI; the
+// world is the run's copy (RUN/world.json), so the run directory is all replay needs.
+ExploreOptions RecordedOptions(db::Database& database, const fs::path& run_dir) {
+  const std::optional<nlohmann::json> recorded = app::RecordedOptionsJson(database, "explore");
+  Require(recorded.has_value(), (run_dir / "run.db").string(), "stage_runs",
+          "no successful semexp-explore run recorded (replay needs an explored run)");
+  ExploreOptions options;
+  CLI::App cli;
+  AddExploreOptions(cli, options);
+  app::ParseRecordedOptions(*recorded, cli, {"world"}, run_dir / "run.db", "explore",
+                            {"--world", (run_dir / "world.json").string()});
+  options.Check();
+  return options;
+}
+
+struct RecordedIteration {
+  int iteration = 0;
+  View view;
+  int tree_size = 0;
+};
+
+std::vector<RecordedIteration> RecordedIterations(db::Database& database) {
+  std::vector<RecordedIteration> out;
+  auto q = database.Prepare(
+      "SELECT iteration, x, y, z, yaw, tree_size FROM iterations ORDER BY iteration");
+  while (q.Step()) {
+    RecordedIteration r;
+    r.iteration = static_cast<int>(q.Int64(0));
+    r.view.position_W = {q.Double(1), q.Double(2), q.Double(3)};
+    r.view.yaw = q.Double(4);
+    r.tree_size = static_cast<int>(q.Int64(5));
+    out.push_back(r);
+  }
+  return out;
+}
+
+// One row of candidate_scores.
+struct Score {
+  int iteration;
+  int node;
+  Utility utility;
+  double gain;
+  double branch_gain;
+  bool chosen;
+};
+
+// Appends the scores of `iteration`'s candidates to `scores` (written only when the whole replay
+// succeeds, so a failed or killed one leaves the previous scores as they were).
+void ScoreCandidates(db::Database& database, int iteration, const Visibility& visibility,
+                     const UtilityParams& params, double res, std::vector<Score>& scores) {
+  struct Candidate {
+    int node;
+    int parent;
+    View view;
+    double path_length = 0;
+    std::array<double, kNumUtilities> gain{};
+    std::array<double, kNumUtilities> branch{};
+  };
+  std::vector<Candidate> nodes;
+  auto q = database.Prepare(
+      "SELECT node, parent, x, y, z, yaw FROM candidates WHERE iteration = ? ORDER BY node");
+  q.BindAll(iteration);
+  while (q.Step()) {
+    Candidate c;
+    c.node = static_cast<int>(q.Int64(0));
+    c.parent = q.IsNull(1) ? -1 : static_cast<int>(q.Int64(1));
+    c.view.position_W = {q.Double(2), q.Double(3), q.Double(4)};
+    c.view.yaw = q.Double(5);
+    nodes.push_back(c);
+  }
+  // Every candidate's gains at once (spread over the visibility's threads), then the branches.
+  std::vector<std::array<double, kNumUtilities>> gains(nodes.size());
+  std::vector<size_t> evaluated;  // the root (parent < 0) has no gain
+  std::vector<View> wanted;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes[i].parent < 0) continue;
+    evaluated.push_back(i);
+    wanted.push_back(nodes[i].view);
+  }
+  visibility.ForEachVisible(wanted, [&](size_t k, const VisibleSet& visible) {
+    gains[evaluated[k]] = AllGains(visible, params, res);
+  });
+  // Nodes are stored in creation order, so a parent always precedes its children.
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    Candidate& c = nodes[i];
+    if (c.parent < 0) continue;
+    const Candidate& p = nodes[static_cast<size_t>(c.parent)];
+    c.path_length = p.path_length + (c.view.position_W - p.view.position_W).norm();
+    c.gain = gains[i];
+    for (int u = 0; u < kNumUtilities; ++u) {
+      c.branch[static_cast<size_t>(u)] =
+          p.branch[static_cast<size_t>(u)] +
+          DiscountedGain(c.gain[static_cast<size_t>(u)], c.path_length, params);
+    }
+  }
+  for (int u = 0; u < kNumUtilities; ++u) {
+    int best = 0;
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      if (nodes[i].branch[static_cast<size_t>(u)] >
+          nodes[static_cast<size_t>(best)].branch[static_cast<size_t>(u)]) {
+        best = static_cast<int>(i);
+      }
+    }
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      scores.push_back({iteration, nodes[i].node, static_cast<Utility>(u),
+                        nodes[i].gain[static_cast<size_t>(u)],
+                        nodes[i].branch[static_cast<size_t>(u)], static_cast<int>(i) == best});
+    }
+  }
+}
+
+// Replaces candidate_scores by `scores` in one transaction.
+void WriteScores(db::Database& database, int64_t run_id, const std::vector<Score>& scores) {
+  db::Transaction tx(database);
+  database.Exec("DELETE FROM candidate_scores");
+  auto insert = database.Prepare(
+      "INSERT OR REPLACE INTO candidate_scores (iteration, node, utility, gain, branch_gain,"
+      " chosen, stage_run_id) VALUES (?,?,?,?,?,?,?)");
+  for (const Score& s : scores) {
+    insert.Run(s.iteration, s.node, std::string(UtilityName(s.utility)), s.gain, s.branch_gain,
+               s.chosen ? 1 : 0, run_id);
+  }
+  tx.Commit();
+}
+
+}  // namespace
+
+void ReplayOptions::Check() const {
+  if (mode != "verify" && mode != "counterfactual") {
+    throw UsageError("--mode", "expected verify or counterfactual, got '" + mode + "'");
+  }
+}
+
+void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
+  ExploreOptions explore = RecordedOptions(*ctx.db, ctx.run_dir);
+  const world::World world = world::LoadWorld(ctx.run_dir / "world.json");
+  const LabelSet labels = LabelSet::LoadNamed(world.label_set);
+  explore.utility_params.interest_labels =
+      MakeUtilityParams(explore.utility, explore.interest, labels).interest_labels;
+  explore.integrator.num_classes = static_cast<int>(labels.size());
+  const Utility utility = UtilityFromName(explore.utility);
+  const io::Flight flight = io::ReadFlight(ctx.run_dir / "flight");
+  const std::vector<RecordedIteration> recorded = RecordedIterations(*ctx.db);
+  Require(!recorded.empty(), (ctx.run_dir / "run.db").string(), "iterations",
+          "no planner iterations recorded");
+
+  map::SemanticOcTree tree(explore.integrator.resolution);
+  map::Integrator integrator(tree, explore.integrator);
+  const Rrt rrt(tree, world.bounds, explore.planner);
+  const Evaluator evaluator = EvaluatorFromName(explore.evaluator);
+  const double res = tree.getResolution();
+  std::vector<Score> scores;
+
+  size_t next_frame = 0;
+  cloud::AnnotatedCloud cloud;
+  View current{world.start_position, world.start_yaw};
+  std::vector<View> reseed;
+  Progress progress("replay", recorded.size(), ctx.progress);
+  for (const RecordedIteration& r : recorded) {
+    // The map the loop planned on: every frame of the earlier iterations.
+    while (next_frame < flight.frames.size() && flight.frames[next_frame].iteration < r.iteration) {
+      const fs::path path = io::CloudPath(ctx.run_dir, flight.frames[next_frame].timestamp);
+      io::ReadCloud(path, cloud);
+      integrator.Integrate(cloud, nullptr);
+      ctx.run->AddArtifact(db::Role::kIn, path);
+      ++next_frame;
+    }
+    const Visibility visibility(tree, world.bounds, explore.view, evaluator, {}, explore.threads);
+    if (options.mode == "counterfactual") {
+      ScoreCandidates(*ctx.db, r.iteration, visibility, explore.utility_params, res, scores);
+    } else {
+      std::mt19937_64 rng(StreamSeed(explore.seed, static_cast<uint64_t>(r.iteration)));
+      const Plan plan =
+          rrt.Grow(current, reseed, UtilityGains(visibility, utility, explore.utility_params, res),
+                   explore.utility_params, rng);
+      const std::string where = "iteration " + std::to_string(r.iteration);
+      Require(plan.found && plan.branch.size() >= 2, (ctx.run_dir / "run.db").string(), where,
+              "replay found no view with gain; the run flew one");
+      const View& target = plan.nodes[static_cast<size_t>(plan.branch[1])].view;
+      Require(target.position_W == r.view.position_W && target.yaw == r.view.yaw &&
+                  static_cast<int>(plan.nodes.size()) == r.tree_size,
+              (ctx.run_dir / "run.db").string(), where,
+              "decision differs: recorded view (" + std::to_string(r.view.position_W.x()) + ", " +
+                  std::to_string(r.view.position_W.y()) + ", " +
+                  std::to_string(r.view.position_W.z()) + "), replayed (" +
+                  std::to_string(target.position_W.x()) + ", " +
+                  std::to_string(target.position_W.y()) + ", " +
+                  std::to_string(target.position_W.z()) + ")");
+      reseed.clear();
+      for (size_t b = 2; b < plan.branch.size(); ++b) {
+        reseed.push_back(plan.nodes[static_cast<size_t>(plan.branch[b])].view);
+      }
+    }
+    current = r.view;
+    progress.Tick();
+  }
+  progress.Done();
+  if (options.mode == "counterfactual") WriteScores(*ctx.db, ctx.run->id(), scores);
+  ctx.Log(options.mode + ": " + std::to_string(recorded.size()) + " iterations " +
+          (options.mode == "verify" ? "reproduced" : "scored with all utilities"));
+}
+
+}  // namespace semexp::stages
