@@ -39,6 +39,55 @@ void SemanticOcTree::EnsureRegistered() {
 SemanticOcTree::SemanticOcTree(double res)
     : octomap::OccupancyOcTreeBase<SemanticOcTreeNode>(res) {}
 
+SemanticOcTreeNode* SemanticOcTree::SearchWithDepth(const octomap::OcTreeKey& key,
+                                                    unsigned& depth) const {
+  // OcTreeBaseImpl::search(key) at full depth, counting the levels descended.
+  depth = 0;
+  if (root == nullptr) return nullptr;
+  SemanticOcTreeNode* node = root;
+  for (int i = static_cast<int>(tree_depth) - 1; i >= 0; --i) {
+    const unsigned pos = octomap::computeChildIdx(key, i);
+    if (!nodeChildExists(node, pos)) return nodeHasChildren(node) ? nullptr : node;
+    node = getNodeChild(node, pos);
+    ++depth;
+  }
+  return node;
+}
+
+SemanticOcTree::Update SemanticOcTree::UpdateOccupancy(const octomap::OcTreeKey& key,
+                                                       bool occupied) {
+  // OccupancyOcTreeBase::updateNode(key, occupied) and updateNode(key, log_odds): the early abort
+  // when the node search(key) finds is already clamped in the update's direction.
+  const float log_odds_update = occupied ? prob_hit_log : prob_miss_log;
+  Update result;
+  result.node = SearchWithDepth(key, result.depth);
+  if (result.node != nullptr &&
+      ((log_odds_update >= 0 && result.node->getLogOdds() >= clamping_thres_max) ||
+       (log_odds_update <= 0 && result.node->getLogOdds() <= clamping_thres_min))) {
+    return result;
+  }
+  result.changed = true;
+  bool created_root = false;
+  if (root == nullptr) {
+    root = new SemanticOcTreeNode();
+    ++tree_size;
+    created_root = true;
+  }
+  // The depth of the node returned follows from the change in node count. updateNodeRecurs
+  // creates nodes (one per missing level, or 8 per level when expanding a pruned node) and each
+  // pruning deletes 8 leaves, returning the pruned node one level up. A pruning needs all 8
+  // children of the voxel's parent present after the update, so the parent existed with at least
+  // 7 of them: at most the voxel itself was created, and no pruned node was expanded (an expanded
+  // voxel's new log-odds differs from its 7 copies). Hence with p prunings the count changed by
+  // -8p or 1 - 8p, and without pruning by >= 0.
+  const size_t before = tree_size;
+  result.node = updateNodeRecurs(root, created_root, key, 0, log_odds_update, false);
+  const auto grown = static_cast<int64_t>(tree_size) - static_cast<int64_t>(before);
+  result.depth = tree_depth;
+  if (grown < 0) result.depth -= static_cast<unsigned>((-grown + 7) / 8);
+  return result;
+}
+
 TopK& SemanticOcTree::MutableTopK(SemanticOcTreeNode& node) {
   if (node.topk == 0) {
     topk_pool_.emplace_back();

@@ -68,6 +68,21 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
   std::istream& readData(std::istream& s) override;
   std::ostream& writeData(std::ostream& s) const override;
 
+  // OctoMap's search(key) (the voxel, or the pruned node that holds it; nullptr when the key is
+  // unknown) that also gives the depth of the node found: 16 for the voxel, less for a pruned node.
+  SemanticOcTreeNode* SearchWithDepth(const octomap::OcTreeKey& key, unsigned& depth) const;
+
+  // What UpdateOccupancy did.
+  struct Update {
+    SemanticOcTreeNode* node = nullptr;  // what updateNode(key, occupied) returns
+    unsigned depth = 0;    // depth of `node` (16: the voxel; less: a pruned node holding it)
+    bool changed = false;  // false: updateNode's early abort (already clamped), tree untouched
+  };
+  // Exactly updateNode(key, occupied): the same early abort on the node search(key) finds, else
+  // the same recursion (updateNodeRecurs, non-lazy); the tree ends up identical. It also says
+  // whether the update descended and the depth of the node returned, without another tree walk.
+  Update UpdateOccupancy(const octomap::OcTreeKey& key, bool occupied);
+
   // The node's top-k, created (empty) on first use.
   TopK& MutableTopK(SemanticOcTreeNode& node);
   const TopK* FindTopK(const SemanticOcTreeNode& node) const;
