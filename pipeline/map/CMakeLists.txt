@@ -2,7 +2,8 @@
 # static link drops from executables that never name the type (e.g. a reader going through
 # AbstractOcTree::read). So the archive is semexp_map_static and every consumer links the
 # interface target semexp_map, which pulls it in whole; keep it small (no stage logic).
-add_library(semexp_map_static STATIC semantic_octree.cc fusion.cc integrator.cc map_io.cc)
+add_library(semexp_map_static STATIC semantic_octree.cc fusion.cc integrator.cc map_change.cc
+  map_io.cc)
 target_link_libraries(semexp_map_static PUBLIC semexp_core semexp_cloud ${OCTOMAP_LIBRARIES}
   Threads::Threads)
 target_include_directories(semexp_map_static SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})

@@ -187,7 +187,8 @@ void Integrator::TraceRange(const cloud::AnnotatedCloud& cloud, const octomap::p
   }
 }
 
-void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<VoxelUpdate>* updates) {
+void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<VoxelUpdate>* updates,
+                           std::vector<NodeChange>* changes) {
   const Eigen::Vector3d o = cloud.T_W_C.translation();
   const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()),
                                 static_cast<float>(o.z()));
@@ -229,22 +230,50 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
         key[1] = static_cast<octomap::key_type>(grid_.base[1] + y);
         key[2] = static_cast<octomap::key_type>(grid_.base[2] + z);
         if (state == kFree) {
-          tree_.updateNode(key, false);
+          const SemanticOcTree::Update u = tree_.UpdateOccupancy(key, false);
+          if (changes != nullptr && u.changed) {
+            NodeChange& change = changes->emplace_back();
+            change.kind = NodeChange::Kind::kFree;
+            change.key = key;
+            change.depth = static_cast<uint8_t>(u.depth);
+            change.log_odds = u.node->getLogOdds();
+          }
           continue;
         }
-        SemanticOcTreeNode* node = tree_.updateNode(key, true);
+        const SemanticOcTree::Update u = tree_.UpdateOccupancy(key, true);
+        SemanticOcTreeNode* node = u.node;
         if (node == nullptr) continue;
         if (node->visits < UINT16_MAX) ++node->visits;
         const int32_t slot = slot_[static_cast<size_t>(row + z)];
-        if (slot < 0) continue;  // a surface without a label
-        VoxelUpdate update;
-        update.key = key;
-        FuseVoxel(*node, accumulators_[static_cast<size_t>(slot)], update);
-        update.visits = node->visits;
-        update.occupancy = static_cast<float>(node->getOccupancy());
-        if (updates != nullptr) updates->push_back(update);
+        if (slot >= 0) {  // else a surface without a label
+          VoxelUpdate update;
+          update.key = key;
+          FuseVoxel(*node, accumulators_[static_cast<size_t>(slot)], update);
+          update.visits = node->visits;
+          update.occupancy = static_cast<float>(node->getOccupancy());
+          if (updates != nullptr) updates->push_back(update);
+        }
+        if (changes != nullptr) AppendOccupiedChange(key, u, slot >= 0, *changes);
       }
     }
+  }
+}
+
+void Integrator::AppendOccupiedChange(const octomap::OcTreeKey& key,
+                                      const SemanticOcTree::Update& u, bool fused,
+                                      std::vector<NodeChange>& changes) const {
+  const SemanticOcTreeNode& node = *u.node;
+  NodeChange& change = changes.emplace_back();
+  change.kind = u.changed ? NodeChange::Kind::kOccupied : NodeChange::Kind::kSemantics;
+  change.key = key;
+  change.depth = static_cast<uint8_t>(u.depth);
+  if (u.changed) change.log_odds = node.getLogOdds();  // else unchanged, and not logged
+  change.label = node.label;
+  change.visits = node.visits;
+  change.confidence = node.confidence;
+  if (fused && options_.fusion == Fusion::kBayes) {
+    change.has_topk = true;
+    change.topk = *tree_.FindTopK(node);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "pipeline/cloud/cloud.h"
 #include "pipeline/map/grid_ray.h"
+#include "pipeline/map/map_change.h"
 #include "pipeline/map/semantic_octree.h"
 
 namespace semexp::map {
@@ -65,8 +66,11 @@ class Integrator {
  public:
   Integrator(SemanticOcTree& tree, const IntegratorOptions& options);
 
-  // Integrates one frame; appends its semantic updates (key order) to `updates` if given.
-  void Integrate(const cloud::AnnotatedCloud& cloud, std::vector<VoxelUpdate>* updates);
+  // Integrates one frame; appends its semantic updates (key order) to `updates` if given, and
+  // to `changes` what each tree update changed, in the order applied (map_change.h), so that
+  // ApplyChanges on the tree the frame started from gives this frame's tree.
+  void Integrate(const cloud::AnnotatedCloud& cloud, std::vector<VoxelUpdate>* updates,
+                 std::vector<NodeChange>* changes = nullptr);
 
  private:
   struct LabelSum {
@@ -95,6 +99,10 @@ class Integrator {
                   RayScratch& scratch);
   void Observe(int64_t cell, const cloud::AnnotatedPoint& p, bool has_topk);
   void FuseVoxel(SemanticOcTreeNode& node, const Accumulator& acc, VoxelUpdate& update);
+  // The kOccupied (update descended) or kSemantics (early abort) entry of an occupied update,
+  // with the node's state after visits and fusion (`fused`: the voxel had a labelled point).
+  void AppendOccupiedChange(const octomap::OcTreeKey& key, const SemanticOcTree::Update& u,
+                            bool fused, std::vector<NodeChange>& changes) const;
 
   SemanticOcTree& tree_;
   IntegratorOptions options_;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>  // OcTreeKey.h uses size_t without including it
 #include <cstdint>
 #include <vector>
 

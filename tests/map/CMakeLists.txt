@@ -1,4 +1,4 @@
-semexp_test(test_map SOURCES fusion_test.cc integrator_test.cc map_io_test.cc
+semexp_test(test_map SOURCES fusion_test.cc integrator_test.cc map_change_test.cc map_io_test.cc
             LIBS semexp_map)
 target_include_directories(test_map PRIVATE ${PROJECT_SOURCE_DIR})
 
