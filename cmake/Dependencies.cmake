@@ -13,6 +13,8 @@ find_package(Threads REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # LZF for PCD `DATA binary_compressed` (PCL's format); liblzf-dev ships target liblzf::liblzf.
 find_package(liblzf 3.6 REQUIRED CONFIG)
+# zstd for the map-state log's frame blocks (libzstd-dev).
+pkg_check_modules(LIBZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # Mark imported include directories SYSTEM so their warnings never reach our -Werror build.
 foreach(tgt Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::OSMESA)

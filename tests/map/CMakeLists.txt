@@ -1,5 +1,6 @@
 semexp_test(test_map SOURCES fusion_test.cc integrator_test.cc map_change_test.cc map_io_test.cc
-            LIBS semexp_map)
+            map_log_test.cc
+            LIBS semexp_map semexp_map_log PkgConfig::LIBZSTD)
 target_include_directories(test_map PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Reads a map.ot in a process that never constructs a SemanticOcTree itself: the registration
