@@ -51,7 +51,9 @@ struct MapLogFrame {
 // Deterministic: the same header and frames give the same bytes. Throws Error on I/O failure.
 class MapLogWriter {
  public:
-  static constexpr int kDefaultLevel = 1;  // zstd level (1..3 measured alike; 1 is the fastest)
+  // zstd level: on a paper-house exploration level 3 packs 3-5 % tighter than 1 and 2 at the
+  // same writing time (0.2-0.4 ms per frame); 6 packs ~11 % tighter still at 2-3x that time.
+  static constexpr int kDefaultLevel = 3;
 
   MapLogWriter(const fs::path& path, const MapLogHeader& header, int level = kDefaultLevel);
   ~MapLogWriter();

@@ -219,6 +219,18 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
     Observe(cell, cloud.points[i], cloud.has_topk);
   }
 
+  if (changes != nullptr) {
+    UpdateTree<true>(updates, changes);
+  } else {
+    UpdateTree<false>(updates, nullptr);
+  }
+}
+
+// The tree updates of the frame's marked cells, in key order. Without a change list (kLog false)
+// this is OctoMap's updateNode itself; with one, UpdateOccupancy, which is updateNode reporting
+// what it did (the two trees are identical: tests/map).
+template <bool kLog>
+void Integrator::UpdateTree(std::vector<VoxelUpdate>* updates, std::vector<NodeChange>* changes) {
   octomap::OcTreeKey key;
   for (int x = 0; x < side_; ++x) {
     for (int y = 0; y < side_; ++y) {
@@ -230,17 +242,26 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
         key[1] = static_cast<octomap::key_type>(grid_.base[1] + y);
         key[2] = static_cast<octomap::key_type>(grid_.base[2] + z);
         if (state == kFree) {
-          const SemanticOcTree::Update u = tree_.UpdateOccupancy(key, false);
-          if (changes != nullptr && u.changed) {
-            NodeChange& change = changes->emplace_back();
-            change.kind = NodeChange::Kind::kFree;
-            change.key = key;
-            change.depth = static_cast<uint8_t>(u.depth);
-            change.log_odds = u.node->getLogOdds();
+          if constexpr (kLog) {
+            const SemanticOcTree::Update u = tree_.UpdateOccupancy(key, false);
+            if (u.changed) {
+              NodeChange& change = changes->emplace_back();
+              change.kind = NodeChange::Kind::kFree;
+              change.key = key;
+              change.depth = static_cast<uint8_t>(u.depth);
+              change.log_odds = u.node->getLogOdds();
+            }
+          } else {
+            tree_.updateNode(key, false);
           }
           continue;
         }
-        const SemanticOcTree::Update u = tree_.UpdateOccupancy(key, true);
+        SemanticOcTree::Update u;
+        if constexpr (kLog) {
+          u = tree_.UpdateOccupancy(key, true);
+        } else {
+          u.node = tree_.updateNode(key, true);
+        }
         SemanticOcTreeNode* node = u.node;
         if (node == nullptr) continue;
         if (node->visits < UINT16_MAX) ++node->visits;
@@ -253,7 +274,7 @@ void Integrator::Integrate(const cloud::AnnotatedCloud& cloud, std::vector<Voxel
           update.occupancy = static_cast<float>(node->getOccupancy());
           if (updates != nullptr) updates->push_back(update);
         }
-        if (changes != nullptr) AppendOccupiedChange(key, u, slot >= 0, *changes);
+        if constexpr (kLog) AppendOccupiedChange(key, u, slot >= 0, *changes);
       }
     }
   }

@@ -98,6 +98,8 @@ class Integrator {
                   const octomap::OcTreeKey& origin_key, size_t begin, size_t end, uint8_t* free,
                   RayScratch& scratch);
   void Observe(int64_t cell, const cloud::AnnotatedPoint& p, bool has_topk);
+  template <bool kLog>
+  void UpdateTree(std::vector<VoxelUpdate>* updates, std::vector<NodeChange>* changes);
   void FuseVoxel(SemanticOcTreeNode& node, const Accumulator& acc, VoxelUpdate& update);
   // The kOccupied (update descended) or kSemantics (early abort) entry of an occupied update,
   // with the node's state after visits and fusion (`fused`: the voxel had a labelled point).

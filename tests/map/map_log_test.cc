@@ -34,7 +34,8 @@ struct Written {
 };
 
 Written WriteLog(const fs::path& path, const map::IntegratorOptions& options,
-                 const std::vector<cloud::AnnotatedCloud>& frames, int level = 1) {
+                 const std::vector<cloud::AnnotatedCloud>& frames,
+                 int level = MapLogWriter::kDefaultLevel) {
   map::SemanticOcTree tree(options.resolution);
   map::Integrator integrator(tree, options);
   MapLogWriter writer(path, MapLogHeader::From(options), level);
