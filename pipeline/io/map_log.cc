@@ -185,8 +185,8 @@ struct MapLogWriter::Compressor {
 MapLogWriter::MapLogWriter(const fs::path& path, const MapLogHeader& header, int level)
     : path_(path), compressor_(std::make_unique<Compressor>()), level_(level) {
   if (level < 1 || level > ZSTD_maxCLevel()) {
-    throw Error(path.string(), "level", "expected a zstd level 1.." +
-                                            std::to_string(ZSTD_maxCLevel()));
+    throw Error(path.string(), "level",
+                "expected a zstd level 1.." + std::to_string(ZSTD_maxCLevel()));
   }
   if (compressor_->ctx == nullptr) throw Error(path.string(), "", "cannot create a zstd context");
   out_.open(path, std::ios::binary | std::ios::trunc);
@@ -324,10 +324,10 @@ MapLogReader::MapLogReader(const fs::path& path)
   if (crc != Crc32(h.data(), kHeaderSize - 4)) Fail(field, "checksum mismatch");
   // Written by a writer of this version, yet not a configuration the integrator accepts.
   const MapLogHeader& m = header_;
-  const bool valid = fusion <= 1 && m.resolution > 0.001 && m.resolution < 10 &&
-                     m.prob_hit > 0.5 && m.prob_hit < 1 && m.prob_miss > 0 && m.prob_miss < 0.5 &&
-                     m.clamp_min > 0 && m.clamp_min < m.clamp_max && m.clamp_max < 1 &&
-                     m.occupancy_threshold > 0 && m.occupancy_threshold < 1;
+  const bool valid = fusion <= 1 && m.resolution > 0.001 && m.resolution < 10 && m.prob_hit > 0.5 &&
+                     m.prob_hit < 1 && m.prob_miss > 0 && m.prob_miss < 0.5 && m.clamp_min > 0 &&
+                     m.clamp_min < m.clamp_max && m.clamp_max < 1 && m.occupancy_threshold > 0 &&
+                     m.occupancy_threshold < 1;
   if (!valid) Fail(field, "occupancy parameters or fusion mode out of range");
   header_.fusion = fusion == 1 ? map::Fusion::kBayes : map::Fusion::kMax;
 }

@@ -40,9 +40,9 @@ struct MapLogHeader {
 
 // One frame block.
 struct MapLogFrame {
-  uint32_t index = 0;     // the frame's index in the flight
-  std::string timestamp;  // its timestamp as the flight spells it
-  int32_t iteration = 0;  // the planning iteration that produced it (-1: none)
+  uint32_t index = 0;                    // the frame's index in the flight
+  std::string timestamp;                 // its timestamp as the flight spells it
+  int32_t iteration = 0;                 // the planning iteration that produced it (-1: none)
   std::vector<map::NodeChange> changes;  // in the order they were applied
 };
 

@@ -40,7 +40,8 @@ TEST(SemanticOcTree, SearchWithDepthFindsWhatSearchFinds) {
   size_t missing = 0;
   for (int i = 0; i < 100000; ++i) {
     octomap::OcTreeKey key;
-    for (unsigned a = 0; a < 3; ++a) key[a] = static_cast<octomap::key_type>(centre[a] + offset(rng));
+    for (unsigned a = 0; a < 3; ++a)
+      key[a] = static_cast<octomap::key_type>(centre[a] + offset(rng));
     unsigned depth = 99;
     const SemanticOcTreeNode* node = tree.SearchWithDepth(key, depth);
     ASSERT_EQ(node, tree.search(key));
@@ -179,8 +180,8 @@ TEST_P(Replay, BlockSceneNodeForNode) {
   using Kind = NodeChange::Kind;
   // Free space near the sensor prunes while it is carved (frames 0-4).
   size_t pruned_free = 0;
-  for (int f = 0; f < 5; ++f) pruned_free += Count(changes[f], Kind::kFree) -
-                                             Count(changes[f], Kind::kFree, 16);
+  for (int f = 0; f < 5; ++f)
+    pruned_free += Count(changes[f], Kind::kFree) - Count(changes[f], Kind::kFree, 16);
   EXPECT_GT(pruned_free, 10U);
   // The 8th voxel's 6th hit prunes the block: the update returns the depth-15 node.
   const NodeChange* c = Find(changes[12], keys, kEighth);
@@ -201,8 +202,8 @@ TEST_P(Replay, BlockSceneNodeForNode) {
   ASSERT_NE(c, nullptr);
   EXPECT_EQ(c->kind, Kind::kFree);
   EXPECT_EQ(c->depth, 16);
-  EXPECT_FLOAT_EQ(c->log_odds, octomap::logodds(options.clamp_max) +
-                                   octomap::logodds(options.prob_miss));
+  EXPECT_FLOAT_EQ(c->log_odds,
+                  octomap::logodds(options.clamp_max) + octomap::logodds(options.prob_miss));
   // A clamped sibling fused alone.
   c = Find(changes[15], keys, kFirstSibling);
   ASSERT_NE(c, nullptr);

@@ -157,7 +157,8 @@ Error ReadError(const fs::path& path) {
 }
 
 void WriteBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
 class MapLogErrors : public ::testing::Test {
@@ -393,8 +394,8 @@ TEST_F(MapLogErrors, HandBuiltLogReadsAsDocumented) {
 }
 
 TEST_F(MapLogErrors, UnknownKindAndBadEntries) {
-  Error e = Read(HandHeader() + HandFrame(0, HandEntries(0), 2) +
-                 HandFrame(1, HandEntries(3), 2) + HandEnd(2));
+  Error e = Read(HandHeader() + HandFrame(0, HandEntries(0), 2) + HandFrame(1, HandEntries(3), 2) +
+                 HandEnd(2));
   EXPECT_EQ(e.file(), bad_.string());
   EXPECT_EQ(e.field(), "frame 1");
   EXPECT_NE(e.message().find("entry 0: unknown kind 3"), std::string::npos) << e.what();

@@ -53,17 +53,17 @@ inline std::vector<cloud::AnnotatedPoint> Background() {
   for (int iy = 0; iy < 40; ++iy) {
     for (int iz = 0; iz < 40; ++iz) {
       const auto label = static_cast<uint32_t>(1 + (iy / 5 + iz / 5) % 3);
-      pts.push_back(Point(-3.8F, -1.95F + 0.1F * iy, -1.95F + 0.1F * iz, label, 0.7F,
-                          1 + label % 3, 0.2F));
+      pts.push_back(
+          Point(-3.8F, -1.95F + 0.1F * iy, -1.95F + 0.1F * iz, label, 0.7F, 1 + label % 3, 0.2F));
     }
   }
   return pts;
 }
 
 inline std::vector<cloud::AnnotatedCloud> BlockFrames() {
-  const Eigen::Vector3d o1(0.25, 0.25, 0.25);    // sees the 7 siblings and the wall
-  const Eigen::Vector3d o2(2.75, 2.75, 4.75);    // straight down onto the 8th voxel only
-  const Eigen::Vector3d o3(3.25, 2.6, 2.75);     // a ray through the 8th voxel, ending outside B
+  const Eigen::Vector3d o1(0.25, 0.25, 0.25);  // sees the 7 siblings and the wall
+  const Eigen::Vector3d o2(2.75, 2.75, 4.75);  // straight down onto the 8th voxel only
+  const Eigen::Vector3d o3(3.25, 2.6, 2.75);   // a ray through the 8th voxel, ending outside B
   const auto eighth_hit = Point(2.75F, 2.75F, 2.75F);
   const auto through_eighth = Point(2.6F, 3.25F, 2.75F);
   std::vector<cloud::AnnotatedPoint> siblings = Background();
@@ -106,8 +106,8 @@ inline std::vector<cloud::AnnotatedCloud> RandomFrames(int count) {
     }
     // A floor seen every frame: it clamps and early-aborts.
     for (int i = 0; i < 2000; ++i) {
-      pts.push_back(Point(-2.0F + 0.1F * (i % 40), -2.0F + 0.1F * (i / 40), -0.9F, 5, 0.8F, 6,
-                          0.1F));
+      pts.push_back(
+          Point(-2.0F + 0.1F * (i % 40), -2.0F + 0.1F * (i / 40), -0.9F, 5, 0.8F, 6, 0.1F));
     }
     frames.push_back(Cloud(Eigen::Vector3d(0.2 * (frame % 3), -0.1 * (frame % 2), 1.0), pts));
   }
