@@ -223,7 +223,7 @@ TEST_P(Replay, BlockSceneNodeForNode) {
 // Expanding a pruned node copies its top-k pool index into the 8 children, so fusing one of them
 // rewrites the entry the others read: after frame 15 the unobserved 8th voxel reads the fused
 // sibling's distribution. Existing behaviour, which replay reproduces (BlockSceneNodeForNode).
-TEST(Replay, ExpandedChildrenShareTheirPrunedNodesTopK) {
+TEST(TopKSharing, ExpandedChildrenShareTheirPrunedNodesEntry) {
   const IntegratorOptions options = Options(Fusion::kBayes, kBlockResolution);
   const auto frames = BlockFrames();
   SemanticOcTree tree(options.resolution);
