@@ -7,8 +7,8 @@ seeds: [1]
 stages:
   explore: {iterations: 120, compat: seed-code}
   segment: {backend: synthetic}
-  annotate: {}
-  fuse: {fusion: max, compat: seed-code}
+  annotate: {keep_segmentation: false}
+  fuse: {fusion: max, compat: seed-code, keep_clouds: false}
   replay: {mode: verify}
   metrics: {}
   render: {}

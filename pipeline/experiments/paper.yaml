@@ -8,8 +8,8 @@ seeds: [1]                 # `make paper SEEDS=10` uses seeds 1..10 for 95 % int
 stages:                    # per run, in order; options as on each stage's command line
   explore: {iterations: 120}
   segment: {backend: synthetic}
-  annotate: {}
-  fuse: {fusion: max}
+  annotate: {keep_segmentation: false}   # intermediates: removed once consumed (a rerun
+  fuse: {fusion: max, keep_clouds: false}  # of a stage re-makes them first)
   replay: {mode: verify}
   metrics: {}
   render: {}

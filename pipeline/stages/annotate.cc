@@ -88,8 +88,12 @@ void RunAnnotate(const AnnotateOptions& options, app::StageContext& ctx) {
 
   const fs::path clouds_dir = ctx.run_dir / "clouds";
   ctx.run->AddOutputsUnder(clouds_dir);
+  // The segmentation is an intermediate once the clouds are published (a rerun of annotate
+  // re-makes it with semexp-segment first).
+  if (!options.keep_segmentation) fs::remove_all(seg_dir);
   ctx.Log("wrote " + std::to_string(flight.frames.size()) + " clouds (" + std::to_string(points) +
-          " points) to " + clouds_dir.string());
+          " points) to " + clouds_dir.string() +
+          (options.keep_segmentation ? "" : "; segmentation removed"));
 }
 
 }  // namespace semexp::stages

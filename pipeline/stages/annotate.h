@@ -16,6 +16,7 @@ struct AnnotateOptions {
   cloud::AnnotateOptions cloud;  // far points, downsampling
   // DATA of the written PCDs: "binary_compressed" (disk: ~1/3) or "binary".
   std::string pcd_data = "binary_compressed";
+  bool keep_segmentation = true;  // false: remove RUN/segmentation once the clouds are published
 
   io::PcdData Data() const {
     return pcd_data == "binary" ? io::PcdData::kBinary : io::PcdData::kBinaryCompressed;

@@ -263,6 +263,37 @@ StageCommand ReportCommand(const std::vector<Experiment>& experiments, const fs:
   return cmd;
 }
 
+namespace {
+
+// The intermediate a stage reads, and the stage that makes it: annotate and fuse may remove their
+// inputs once consumed (--keep-segmentation false, --keep-clouds false).
+struct Intermediate {
+  const char* dir;       // below the run directory
+  const char* producer;  // the stage that writes it
+};
+const std::map<std::string, Intermediate>& Intermediates() {
+  static const std::map<std::string, Intermediate> kInputs = {
+      {"annotate", {"segmentation", "segment"}}, {"fuse", {"clouds", "annotate"}}};
+  return kInputs;
+}
+
+// The shell line that runs `cmd`, first re-making its input when an earlier stage removed it
+// (so rerunning one stage works on a run that kept only what the report and the audit need).
+std::string WithInput(const ExperimentRun& run, const StageCommand& cmd, const fs::path& bin) {
+  std::string line;
+  const auto input = Intermediates().find(cmd.stage);
+  if (input != Intermediates().end()) {
+    for (const StageCommand& producer : run.stages) {
+      if (producer.stage != input->second.producer) continue;
+      line = "{ test -d " + (run.dir / input->second.dir).string() + " || { " +
+             WithInput(run, producer, bin) + "; }; } && ";
+    }
+  }
+  return line + CommandLine(bin, cmd);
+}
+
+}  // namespace
+
 std::string GenerateMake(const std::vector<Experiment>& experiments,
                          const GenerateOptions& options) {
   RequireMakeSafe(options.bin);
@@ -287,7 +318,7 @@ std::string GenerateMake(const std::vector<Experiment>& experiments,
         if (cmd.stage == "explore" || cmd.stage == "simulate") rules += " " + ex.world.string();
         rules += "\n\t@echo 'semexp [" + ex.name + "] " + run.configuration + " seed " +
                  std::to_string(run.seed) + ": " + cmd.stage + "'\n";
-        rules += "\t@" + MakeEscape(line) + "\n\t@touch $@\n";
+        rules += "\t@" + MakeEscape(WithInput(run, cmd, options.bin)) + "\n\t@touch $@\n";
         previous = stamp.string();
       }
       all_stamps += " " + previous;

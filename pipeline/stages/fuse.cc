@@ -16,6 +16,7 @@
 #include "pipeline/io/flight.h"
 #include "pipeline/io/pcd.h"
 #include "pipeline/io/map_io.h"
+#include "pipeline/io/map_log.h"
 
 namespace semexp::stages {
 
@@ -69,6 +70,9 @@ void AddFuseOptions(CLI::App& cli, FuseOptions& opts) {
   cli.add_option("--snapshot-every", opts.snapshot_every,
                  "Snapshot every N iterations (and after the last)");
   cli.add_option("--history", opts.history, "Record voxel updates in run.db (true|false)");
+  cli.add_option("--keep-clouds", opts.keep_clouds,
+                 "Keep RUN/clouds after a successful fuse (true|false; false removes them: "
+                 "later stages read map/changes.log)");
   cli.add_option("--compat", opts.compat,
                  "none | seed-code (the authors' map: carve 3 m, far points ignored)")
       ->check(CLI::IsMember({"none", "seed-code"}));
@@ -91,6 +95,44 @@ void FuseOptions::Check() {
   if (snapshot_every < 1) throw UsageError("--snapshot-every", "expected >= 1");
   integrator.Check();
 }
+
+namespace {
+
+// Integrates every cloud in flight order into `tree`, writing each frame's changes to `log`, its
+// semantic updates to run.db (options.history) and the snapshots into `snapshots`.
+void IntegrateFrames(const FuseOptions& options, const io::Flight& flight, SemanticOcTree& tree,
+                     io::MapLogWriter& log, const fs::path& snapshots, app::StageContext& ctx) {
+  Integrator integrator(tree, options.integrator);
+  std::vector<VoxelUpdate> updates;
+  std::vector<NodeChange> changes;
+  cloud::AnnotatedCloud cloud;  // reused: fresh memory per frame costs more than the read
+  Progress progress("fuse", flight.frames.size(), ctx.progress);
+  for (size_t i = 0; i < flight.frames.size(); ++i) {
+    const io::FlightFrame& frame = flight.frames[i];
+    const fs::path cloud_path = io::CloudPath(ctx.run_dir, frame.timestamp);
+    io::ReadCloud(cloud_path, cloud);
+    updates.clear();
+    changes.clear();
+    try {
+      integrator.Integrate(cloud, options.history ? &updates : nullptr, &changes);
+    } catch (const Error& e) {
+      throw Error(cloud_path.string(), e.field(), e.message());
+    }
+    log.Write(static_cast<uint32_t>(i), frame.timestamp, frame.iteration, changes);
+    if (options.history) InsertUpdates(*ctx.db, ctx.run->id(), frame, updates);
+    ctx.run->AddArtifact(db::Role::kIn, cloud_path);
+    const bool last = i + 1 == flight.frames.size();
+    const bool last_of_iteration = last || flight.frames[i + 1].iteration != frame.iteration;
+    if (last_of_iteration && (frame.iteration % options.snapshot_every == 0 || last)) {
+      io::WriteSemanticTree(tree, snapshots / SnapshotName(frame.iteration));
+    }
+    progress.Tick();
+  }
+  progress.Done();
+  log.Finish();
+}
+
+}  // namespace
 
 void RunFuse(FuseOptions options, app::StageContext& ctx) {
   const io::Flight flight = io::ReadFlight(ctx.run_dir / "flight");
@@ -119,33 +161,9 @@ void RunFuse(FuseOptions options, app::StageContext& ctx) {
   StagingDir staging(ctx.run_dir / "map");
   const fs::path snapshots = staging.path() / "snapshots";
   EnsureWritableDir(snapshots);
-
   SemanticOcTree tree(options.integrator.resolution);
-  Integrator integrator(tree, options.integrator);
-  std::vector<VoxelUpdate> updates;
-  cloud::AnnotatedCloud cloud;  // reused: fresh memory per frame costs more than the read
-  Progress progress("fuse", flight.frames.size(), ctx.progress);
-  for (size_t i = 0; i < flight.frames.size(); ++i) {
-    const io::FlightFrame& frame = flight.frames[i];
-    const fs::path cloud_path = io::CloudPath(ctx.run_dir, frame.timestamp);
-    io::ReadCloud(cloud_path, cloud);
-    updates.clear();
-    try {
-      integrator.Integrate(cloud, options.history ? &updates : nullptr);
-    } catch (const Error& e) {
-      throw Error(cloud_path.string(), e.field(), e.message());
-    }
-    if (options.history) InsertUpdates(*ctx.db, run_id, frame, updates);
-    ctx.run->AddArtifact(db::Role::kIn, cloud_path);
-    const bool last_of_iteration =
-        i + 1 == flight.frames.size() || flight.frames[i + 1].iteration != frame.iteration;
-    const bool last = i + 1 == flight.frames.size();
-    if (last_of_iteration && (frame.iteration % options.snapshot_every == 0 || last)) {
-      io::WriteSemanticTree(tree, snapshots / SnapshotName(frame.iteration));
-    }
-    progress.Tick();
-  }
-  progress.Done();
+  io::MapLogWriter log(staging.path() / "changes.log", io::MapLogHeader::From(options.integrator));
+  IntegrateFrames(options, flight, tree, log, snapshots, ctx);
 
   io::WriteSemanticTree(tree, staging.path() / "map.ot");
   io::WriteOccupancyBinary(tree, staging.path() / "map.bt");
@@ -156,16 +174,19 @@ void RunFuse(FuseOptions options, app::StageContext& ctx) {
   if (fs::exists(explore_final)) fs::copy_file(explore_final, staging.path() / "explore_final.ot");
   staging.Commit();
   ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "flight" / "flight.yaml");
-  for (const char* name : {"map.ot", "map.bt", "map_color.ot"}) {
+  for (const char* name : {"map.ot", "map.bt", "map_color.ot", "changes.log"}) {
     ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "map" / name);
   }
   ctx.run->AddOutputsUnder(ctx.run_dir / "map" / "snapshots");
 
   ctx.db->Prepare("DELETE FROM voxel_updates WHERE stage_run_id != ?").Run(run_id);
   guard.keep = true;
+  // The clouds are an intermediate once the map and its log are published (a rerun of fuse
+  // re-makes them with semexp-annotate first).
+  if (!options.keep_clouds) fs::remove_all(clouds_dir);
   ctx.Log("fused " + std::to_string(flight.frames.size()) + " frames into " +
           (ctx.run_dir / "map" / "map.ot").string() + " (" + std::to_string(tree.size()) +
-          " nodes)");
+          " nodes" + (options.keep_clouds ? ")" : "; clouds removed)"));
 }
 
 }  // namespace semexp::stages

@@ -23,6 +23,7 @@ struct FuseOptions {
   map::IntegratorOptions integrator;  // occupancy, ranges, fusion parameters
   int snapshot_every = 10;  // write map/snapshots/iter_NNNN.ot every N iterations (and the last)
   bool history = true;      // record every semantic voxel update in run.db voxel_updates
+  bool keep_clouds = true;  // false: remove RUN/clouds once the map and its log are published
   std::string compat =
       "none";  // none | seed-code: the authors' map quirks (carve 3 m, far points ignored)
 
@@ -39,7 +40,7 @@ void AddFuseOptions(CLI::App& cli, FuseOptions& options);
 FuseOptions RecordedFuseOptions(db::Database& database, const std::filesystem::path& run_dir);
 
 // Fuses RUN/clouds (frame order of RUN/flight) into RUN/map/{map.ot, map.bt, map_color.ot,
-// snapshots/}, atomically, recording semantic updates in run.db.
+// snapshots/, changes.log}, atomically, recording semantic updates in run.db.
 void RunFuse(FuseOptions options, app::StageContext& ctx);
 
 }  // namespace semexp::stages

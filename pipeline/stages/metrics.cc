@@ -7,16 +7,14 @@
 #include <set>
 
 #include "pipeline/app/stage.h"
-#include "pipeline/cloud/cloud.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
 #include "pipeline/core/labels.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
-#include "pipeline/io/pcd.h"
-#include "pipeline/stages/fuse.h"
-#include "pipeline/map/integrator.h"
+#include "pipeline/map/semantic_octree.h"
+#include "pipeline/stages/run_map_states.h"
 
 namespace semexp::stages {
 
@@ -37,32 +35,6 @@ std::string Num(std::optional<double> v) {
   std::array<char, 32> s{};
   std::snprintf(s.data(), s.size(), "%.17g", *v);
   return s.data();
-}
-
-// Fuses the flight's clouds frame by frame, calling `done(iteration, tree)` after the last frame
-// of every iteration.
-void Refuse(const io::Flight& flight, const map::IntegratorOptions& integrator_options,
-            app::StageContext& ctx, const std::string& pass,
-            const std::function<void(int, const map::SemanticOcTree&)>& done) {
-  map::SemanticOcTree tree(integrator_options.resolution);
-  map::Integrator integrator(tree, integrator_options);
-  cloud::AnnotatedCloud cloud;
-  Progress progress(pass, flight.frames.size(), ctx.progress);
-  for (size_t i = 0; i < flight.frames.size(); ++i) {
-    const fs::path path = io::CloudPath(ctx.run_dir, flight.frames[i].timestamp);
-    io::ReadCloud(path, cloud);
-    try {
-      integrator.Integrate(cloud, nullptr);
-    } catch (const Error& e) {
-      throw Error(path.string(), e.field(), e.message());
-    }
-    if (i + 1 == flight.frames.size() ||
-        flight.frames[i + 1].iteration != flight.frames[i].iteration) {
-      done(flight.frames[i].iteration, tree);
-    }
-    progress.Tick();
-  }
-  progress.Done();
 }
 
 std::string ClassName(const LabelSet& labels, int id) {
@@ -154,6 +126,22 @@ void WriteDb(db::Database& database, int64_t run_id, const std::vector<Iteration
   tx.Commit();
 }
 
+// The box coverage is measured over when there is no world: the final map's bounding box.
+world::Aabb FinalMapBox(const fs::path& run_dir, const io::Flight& flight) {
+  world::Aabb box;
+  RunMapStates states(run_dir, flight);
+  states.ForEachIteration([&](int, const map::SemanticOcTree& t) {
+    if (t.getRoot() == nullptr) return;
+    double x0, y0, z0, x1, y1, z1;
+    t.getMetricMin(x0, y0, z0);
+    t.getMetricMax(x1, y1, z1);
+    box = world::Aabb();
+    box.Extend({x0, y0, z0});
+    box.Extend({x1, y1, z1});
+  });
+  return box;
+}
+
 }  // namespace
 
 void MetricsOptions::Check() const {
@@ -171,15 +159,11 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
   Require(fs::is_directory(flight_dir), flight_dir.string(), "",
           "not found (run semexp-explore or semexp-simulate first)");
   const io::Flight flight = io::ReadFlight(flight_dir);
-  const fs::path clouds_dir = ctx.run_dir / "clouds";
-  Require(fs::is_directory(clouds_dir), clouds_dir.string(), "",
-          "not found (run semexp-annotate first)");
   Require(!flight.frames.empty(), flight_dir.string(), "", "no frames");
   const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
-  // The map is measured as the run's fuse built it: same options, same frames.
-  map::IntegratorOptions integrator = RecordedFuseOptions(*ctx.db, ctx.run_dir).integrator;
-  integrator.num_classes = static_cast<int>(labels.size());
-  integrator.Check();
+  // The map states are the run's fuse's (its map-state log), on its grid.
+  RunMapStates states(ctx.run_dir, flight);
+  const double resolution = states.header().resolution;
 
   const fs::path world_path =
       options.world.empty() ? ctx.run_dir / "world.json" : fs::path(options.world);
@@ -193,21 +177,10 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
   }
 
   GroundTruth gt;
-  world::Aabb box;
   if (world) {
-    box = world->bounds;
-    gt = BuildGroundTruth(*world, integrator.resolution);
+    gt = BuildGroundTruth(*world, resolution);
   } else {
-    Refuse(flight, integrator, ctx, "metrics (bounds)", [&](int, const map::SemanticOcTree& t) {
-      if (t.getRoot() == nullptr) return;
-      double x0, y0, z0, x1, y1, z1;
-      t.getMetricMin(x0, y0, z0);
-      t.getMetricMax(x1, y1, z1);
-      box = world::Aabb();
-      box.Extend({x0, y0, z0});
-      box.Extend({x1, y1, z1});
-    });
-    gt.grid = VoxelGrid::Of(box, integrator.resolution);
+    gt.grid = VoxelGrid::Of(FinalMapBox(ctx.run_dir, flight), resolution);
   }
 
   std::vector<IterationResult> results;
@@ -215,7 +188,12 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
   if (world) {
     for (const world::Object& obj : world->objects) classes.insert(obj.class_id);
   }
-  Refuse(flight, integrator, ctx, "metrics", [&](int iteration, const map::SemanticOcTree& t) {
+  size_t iterations = 0;  // runs of consecutive frames of one iteration
+  for (size_t i = 0; i < flight.frames.size(); ++i) {
+    if (i == 0 || flight.frames[i].iteration != flight.frames[i - 1].iteration) ++iterations;
+  }
+  Progress progress("metrics", iterations, ctx.progress);
+  states.ForEachIteration([&](int iteration, const map::SemanticOcTree& t) {
     IterationResult r;
     r.iteration = iteration;
     r.metrics = Measure(t, gt, world.get(), options.thresholds);
@@ -224,10 +202,11 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
       if (cm.occupied_voxels > 0) classes.insert(c);
     }
     results.push_back(std::move(r));
+    progress.Tick();
   });
-  for (size_t i = 0; i < flight.frames.size(); ++i) {
-    ctx.run->AddArtifact(db::Role::kIn, io::CloudPath(ctx.run_dir, flight.frames[i].timestamp));
-  }
+  progress.Done();
+  states.RequireEnd();
+  ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "map" / "changes.log");
   ctx.run->AddArtifact(db::Role::kIn, flight_dir / "flight.yaml");
   if (world) ctx.run->AddArtifact(db::Role::kIn, world_path);
 

@@ -9,14 +9,14 @@
 
 #include "pipeline/app/recorded.h"
 #include "pipeline/app/stage.h"
-#include "pipeline/cloud/cloud.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/labels.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/core/random.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
-#include "pipeline/io/pcd.h"
+#include "pipeline/io/map_log.h"
+#include "pipeline/stages/run_map_states.h"
 #include "pipeline/stages/explore.h"
 #include "pipeline/planner/gains.h"
 #include "pipeline/planner/visibility.h"
@@ -161,6 +161,52 @@ void ReplayOptions::Check() const {
   }
 }
 
+namespace {
+
+// The loop's map is the fuse's only when both integrated with the same occupancy and fusion
+// settings: verify needs that, or the decisions it checks are made on another map.
+void RequireLoopMap(const io::MapLogHeader& log, const map::IntegratorOptions& loop,
+                    const fs::path& run_dir) {
+  const io::MapLogHeader want = io::MapLogHeader::From(loop);
+  Require(log == want, (run_dir / "map" / "changes.log").string(), "header",
+          "fused with other map options than the exploration loop (resolution " +
+              std::to_string(log.resolution) + " vs " + std::to_string(want.resolution) +
+              "): rerun semexp-fuse with the loop's options to verify");
+}
+
+// Re-plans iteration `r` on `visibility`'s map and requires the recorded decision; returns the
+// rest of the best branch, which seeds the next plan.
+std::vector<View> VerifyDecision(const RecordedIteration& r, const View& current,
+                                 const std::vector<View>& reseed, const Rrt& rrt,
+                                 const Visibility& visibility, double resolution,
+                                 const ExploreOptions& explore, const fs::path& run_dir) {
+  const Utility utility = UtilityFromName(explore.utility);
+  std::mt19937_64 rng(StreamSeed(explore.seed, static_cast<uint64_t>(r.iteration)));
+  const Plan plan =
+      rrt.Grow(current, reseed, UtilityGains(visibility, utility, explore.utility_params, resolution),
+               explore.utility_params, rng);
+  const std::string db_file = (run_dir / "run.db").string();
+  const std::string where = "iteration " + std::to_string(r.iteration);
+  Require(plan.found && plan.branch.size() >= 2, db_file, where,
+          "replay found no view with gain; the run flew one");
+  const View& target = plan.nodes[static_cast<size_t>(plan.branch[1])].view;
+  auto xyz = [](const View& v) {
+    return "(" + std::to_string(v.position_W.x()) + ", " + std::to_string(v.position_W.y()) +
+           ", " + std::to_string(v.position_W.z()) + ")";
+  };
+  Require(target.position_W == r.view.position_W && target.yaw == r.view.yaw &&
+              static_cast<int>(plan.nodes.size()) == r.tree_size,
+          db_file, where,
+          "decision differs: recorded view " + xyz(r.view) + ", replayed " + xyz(target));
+  std::vector<View> next;
+  for (size_t b = 2; b < plan.branch.size(); ++b) {
+    next.push_back(plan.nodes[static_cast<size_t>(plan.branch[b])].view);
+  }
+  return next;
+}
+
+}  // namespace
+
 void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
   ExploreOptions explore = RecordedOptions(*ctx.db, ctx.run_dir);
   const world::World world = world::LoadWorld(ctx.run_dir / "world.json");
@@ -168,66 +214,40 @@ void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
   explore.utility_params.interest_labels =
       MakeUtilityParams(explore.utility, explore.interest, labels).interest_labels;
   explore.integrator.num_classes = static_cast<int>(labels.size());
-  const Utility utility = UtilityFromName(explore.utility);
   const io::Flight flight = io::ReadFlight(ctx.run_dir / "flight");
   const std::vector<RecordedIteration> recorded = RecordedIterations(*ctx.db);
   Require(!recorded.empty(), (ctx.run_dir / "run.db").string(), "iterations",
           "no planner iterations recorded");
+  const bool verify = options.mode == "verify";
 
-  map::SemanticOcTree tree(explore.integrator.resolution);
-  map::Integrator integrator(tree, explore.integrator);
+  // The maps the loop planned on, from the fuse's map-state log.
+  RunMapStates states(ctx.run_dir, flight);
+  if (verify) RequireLoopMap(states.header(), explore.integrator, ctx.run_dir);
+  const map::SemanticOcTree& tree = states.tree();
   const Rrt rrt(tree, world.bounds, explore.planner);
   const Evaluator evaluator = EvaluatorFromName(explore.evaluator);
-  const double res = tree.getResolution();
   std::vector<Score> scores;
-
-  size_t next_frame = 0;
-  cloud::AnnotatedCloud cloud;
   View current{world.start_position, world.start_yaw};
   std::vector<View> reseed;
   Progress progress("replay", recorded.size(), ctx.progress);
   for (const RecordedIteration& r : recorded) {
-    // The map the loop planned on: every frame of the earlier iterations.
-    while (next_frame < flight.frames.size() && flight.frames[next_frame].iteration < r.iteration) {
-      const fs::path path = io::CloudPath(ctx.run_dir, flight.frames[next_frame].timestamp);
-      io::ReadCloud(path, cloud);
-      integrator.Integrate(cloud, nullptr);
-      ctx.run->AddArtifact(db::Role::kIn, path);
-      ++next_frame;
-    }
+    states.AdvanceBefore(r.iteration);  // every frame of the earlier iterations
     const Visibility visibility(tree, world.bounds, explore.view, evaluator, {}, explore.threads);
-    if (options.mode == "counterfactual") {
-      ScoreCandidates(*ctx.db, r.iteration, visibility, explore.utility_params, res, scores);
+    if (verify) {
+      reseed = VerifyDecision(r, current, reseed, rrt, visibility, tree.getResolution(), explore,
+                              ctx.run_dir);
     } else {
-      std::mt19937_64 rng(StreamSeed(explore.seed, static_cast<uint64_t>(r.iteration)));
-      const Plan plan =
-          rrt.Grow(current, reseed, UtilityGains(visibility, utility, explore.utility_params, res),
-                   explore.utility_params, rng);
-      const std::string where = "iteration " + std::to_string(r.iteration);
-      Require(plan.found && plan.branch.size() >= 2, (ctx.run_dir / "run.db").string(), where,
-              "replay found no view with gain; the run flew one");
-      const View& target = plan.nodes[static_cast<size_t>(plan.branch[1])].view;
-      Require(target.position_W == r.view.position_W && target.yaw == r.view.yaw &&
-                  static_cast<int>(plan.nodes.size()) == r.tree_size,
-              (ctx.run_dir / "run.db").string(), where,
-              "decision differs: recorded view (" + std::to_string(r.view.position_W.x()) + ", " +
-                  std::to_string(r.view.position_W.y()) + ", " +
-                  std::to_string(r.view.position_W.z()) + "), replayed (" +
-                  std::to_string(target.position_W.x()) + ", " +
-                  std::to_string(target.position_W.y()) + ", " +
-                  std::to_string(target.position_W.z()) + ")");
-      reseed.clear();
-      for (size_t b = 2; b < plan.branch.size(); ++b) {
-        reseed.push_back(plan.nodes[static_cast<size_t>(plan.branch[b])].view);
-      }
+      ScoreCandidates(*ctx.db, r.iteration, visibility, explore.utility_params,
+                      tree.getResolution(), scores);
     }
     current = r.view;
     progress.Tick();
   }
   progress.Done();
-  if (options.mode == "counterfactual") WriteScores(*ctx.db, ctx.run->id(), scores);
+  ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "map" / "changes.log");
+  if (!verify) WriteScores(*ctx.db, ctx.run->id(), scores);
   ctx.Log(options.mode + ": " + std::to_string(recorded.size()) + " iterations " +
-          (options.mode == "verify" ? "reproduced" : "scored with all utilities"));
+          (verify ? "reproduced" : "scored with all utilities"));
 }
 
 }  // namespace semexp::stages

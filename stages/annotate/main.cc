@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
                  "PCD DATA of the clouds: binary_compressed = PCL's LZF format (about a third "
                  "of the size), binary = uncompressed")
       ->check(CLI::IsMember({"binary_compressed", "binary"}));
+  cli.add_option("--keep-segmentation", opts.keep_segmentation,
+                 "Keep RUN/segmentation after a successful annotate (true|false; false removes "
+                 "it: only annotate reads it)");
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
       [&](semexp::app::StageContext& ctx) { semexp::stages::RunAnnotate(opts, ctx); });

@@ -19,8 +19,22 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$iterations" ] || [ ! -d "$run/c
   "$bin/semexp-annotate" --run "$run" --quiet
   echo "$iterations" >"$stamp"
 fi
+# make paper's experiment timed as it runs, into an empty runs directory: what `make paper` does
+# after the build (the rules from the experiment file, two runs at a time).
+paper_runs=$out/paper_runs
+rm -rf "$paper_runs" "$out/paper_report"
+"$bin/semexp-experiment" make pipeline/experiments/paper.yaml --bin "$bin" \
+  --runs-root "$paper_runs" --report "$out/paper_report" --out "$out/paper.mk"
+echo "semexp: bench: make paper's experiment into $paper_runs (load $(cut -d' ' -f1 /proc/loadavg))"
+paper_start=$(date +%s.%N)
+make --no-print-directory -j2 -f "$out/paper.mk" all >"$out/paper.log"
+paper_seconds=$(awk -v s="$paper_start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
+paper_disk=$(du -sk "$paper_runs" | cut -f1)
+echo "semexp: bench: make paper's experiment took $paper_seconds s, runs ${paper_disk} KiB"
 echo "semexp: bench (load $(cut -d' ' -f1 /proc/loadavg)); takes a few minutes"
-"$build/tests/semexp_bench" --run "$run" --out "$out" --paper-runs runs/paper \
+"$build/tests/semexp_bench" --run "$run" --out "$out" --paper-runs "$paper_runs/paper" \
+  --paper-report "$out/paper_report/report.db" --paper-wall-seconds "$paper_seconds" \
+  --paper-disk-kib "$paper_disk" \
   --description "paper-house svoi exploration, $iterations iterations, seed 1"
 # A sampled profile of the fusion pass (both sides), when perf is installed and allowed.
 if command -v perf >/dev/null 2>&1 &&

@@ -21,8 +21,10 @@ set(SEMEXP_STAGE_TEST_COST_explore 100)
 set(SEMEXP_STAGE_TEST_COST_bad_input 60)
 set(SEMEXP_STAGE_TEST_COST_report 40)
 set(SEMEXP_STAGE_TEST_COST_kill 30)
+set(SEMEXP_STAGE_TEST_COST_map_states 40)
+set(SEMEXP_STAGE_TEST_LIBS_map_states semexp_map semexp_cloud)
 foreach(stage simulate segment annotate fuse explore replay metrics render report
-    experiment import audit bad_input kill)
+    experiment import audit bad_input kill map_states)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_test.cc)
     semexp_test(test_stage_${stage} SOURCES ${stage}_test.cc
                 LIBS semexp_db semexp_io ${SEMEXP_STAGE_TEST_LIBS_${stage}}

@@ -287,7 +287,7 @@ std::vector<Case> Cases() {
   c.push_back({"FuseUnknownFusionIsUsage", "fuse", fuse + " --fusion average",
                [](const fs::path&) {}, 2, "", "--fusion", ""});
 
-  // metrics reads the run's world and re-fuses the clouds.
+  // metrics reads the run's world and the map states of the fuse's log.
   const std::string met = "--run @/run";
   c.push_back({"MetricsTruncatedWorld", "metrics", met,
                [](const fs::path& d) { Truncate(d / "run/world.json", 0.7); }, 1, "run/world.json",
@@ -302,25 +302,21 @@ std::vector<Case> Cases() {
                  Replace(d / "run/world.json", "\"size\": \\[4\\.0, 0\\.15,", "\"size\": [4.0, 0,");
                },
                1, "run/world.json", "objects[0].parts[0].size[1]"});
-  c.push_back({"MetricsTruncatedPcd", "metrics", met,
-               [=](const fs::path& d) { Truncate(d / cloud2, 0.3); }, 1, cloud2, "DATA"});
+  const std::string log = "run/map/changes.log";
+  c.push_back({"MetricsTruncatedLog", "metrics", met,
+               [=](const fs::path& d) { Truncate(d / log, 0.3); }, 1, log, "frame "});
 
-  // replay (counterfactual: its scores are at stake) reads world, clouds and the planner log.
+  // replay (counterfactual: its scores are at stake) reads world, map states and the planner log.
   const std::string rep = "--run @/run --mode counterfactual";
   c.push_back({"ReplayTruncatedWorld", "replay", rep,
                [](const fs::path& d) { Truncate(d / "run/world.json", 0.2); }, 1, "run/world.json",
                "byte "});
-  c.push_back({"ReplayPcdLackingFields", "replay", rep,
-               [=](const fs::path& d) {
-                 WriteTinyPcd(d / Frame("run/clouds", kFrame, ".pcd"), {"x", "y", "z", "label"},
-                              {0, 0, 0, 1});
-               },
-               1, Frame("run/clouds", kFrame, ".pcd"), "missing 'rgb'"});
-  // The cloud of iteration 2's frame (12-view take-off, then one frame per iteration): read only
-  // after iterations 1 and 2 were scored, so their scores must not replace the previous ones.
-  c.push_back({"ReplayTruncatedCloudMidway", "replay", rep,
-               [](const fs::path& d) { Truncate(d / "run/clouds/2.600000.pcd", 0.5); }, 1,
-               "run/clouds/2.600000.pcd", "DATA"});
+  c.push_back({"ReplayLogWithoutEnd", "replay", rep,
+               [=](const fs::path& d) { Truncate(d / log, 0.999); }, 1, log, "frame "});
+  // Cut in the middle: read only after the first iterations were scored, so their scores must
+  // not replace the previous ones.
+  c.push_back({"ReplayTruncatedLogMidway", "replay", rep,
+               [=](const fs::path& d) { Truncate(d / log, 0.5); }, 1, log, "frame "});
   c.push_back({"ReplayUnknownModeIsUsage", "replay", "--run @/run --mode what-if",
                [](const fs::path&) {}, 2, "", "--mode", ""});
 

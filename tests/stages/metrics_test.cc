@@ -35,18 +35,12 @@ TEST(Metrics, SmallExploredRun) {
                 .exit_code,
             0);
   const std::string quiet = "--quiet --run " + run.string();
-  // Before annotate there are no clouds.
-  CommandResult r = RunStage("semexp-metrics", quiet);
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("clouds: not found (run semexp-annotate first)"), std::string::npos)
-      << r.err;
   ASSERT_EQ(RunStage("semexp-segment", quiet).exit_code, 0);
   ASSERT_EQ(RunStage("semexp-annotate", quiet).exit_code, 0);
-  // Before fuse there is no map (and no fuse options to measure it with).
-  r = RunStage("semexp-metrics", quiet);
+  // Before fuse there are no map states to measure.
+  CommandResult r = RunStage("semexp-metrics", quiet);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("no successful semexp-fuse run recorded (run semexp-fuse first)"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("changes.log: not found (run semexp-fuse first"), std::string::npos)
       << r.err;
   // The map is measured as fuse built it: a shorter carve range means fewer free voxels.
   ASSERT_EQ(RunStage("semexp-fuse", quiet + " --carve-range 1.5").exit_code, 0);
