@@ -42,6 +42,39 @@ KeyBox Grow(const KeyBox& box, int margin) {
   return grown;
 }
 
+KeyBox Intersect(const KeyBox& a, const KeyBox& b) {
+  KeyBox out{octomap::OcTreeKey(0, 0, 0), octomap::OcTreeKey(0, 0, 0), true};
+  if (a.empty || b.empty) return out;
+  for (int i = 0; i < 3; ++i) {
+    out.min[i] = std::max(a.min[i], b.min[i]);
+    out.max[i] = std::min(a.max[i], b.max[i]);
+    if (out.min[i] > out.max[i]) return out;
+  }
+  out.empty = false;
+  return out;
+}
+
+KeyBox NodeKeys(const octomap::OcTreeKey& key, unsigned depth) {
+  KeyBox box{key, key, false};
+  const unsigned below = 16 - std::min(depth, 16U);
+  const unsigned mask = (1U << below) - 1;  // the key bits below the node
+  for (int a = 0; a < 3; ++a) {
+    box.min[a] = static_cast<octomap::key_type>(key[a] & ~mask);
+    box.max[a] = static_cast<octomap::key_type>(key[a] | mask);
+  }
+  return box;
+}
+
+namespace {
+
+DenseMap::Cell CellOf(const map::SemanticOcTree& tree, const map::SemanticOcTreeNode* node) {
+  VisibleVoxel voxel;
+  ReadVoxel(tree, node, voxel);
+  return {voxel.p_occ, voxel.confidence, voxel.visits, voxel.label, voxel.state};
+}
+
+}  // namespace
+
 DenseMap::DenseMap(const map::SemanticOcTree& tree, const KeyBox& box) : box_(box) {
   if (box.empty) return;
   for (int a = 0; a < 3; ++a) dims_[a] = box.max[a] - box.min[a] + 1;
@@ -67,6 +100,65 @@ DenseMap::DenseMap(const map::SemanticOcTree& tree, const KeyBox& box) : box_(bo
             (static_cast<size_t>(x - box.min[0]) * dims_[1] + (y - box.min[1])) * dims_[2];
         for (int z = lo[2]; z <= hi[2]; ++z) cells_[row + (z - box.min[2])] = cell;
       }
+    }
+  }
+}
+
+void DenseMap::Update(const map::SemanticOcTree& tree,
+                      const std::vector<map::NodeChange>& changes, std::vector<KeyBox>* refreshed) {
+  if (box_.empty) return;
+  for (const map::NodeChange& change : changes) {
+    const KeyBox keys = Intersect(NodeKeys(change.key, change.depth), box_);
+    if (keys.empty) continue;
+    Refresh(tree, keys);
+    if (refreshed != nullptr) refreshed->push_back(keys);
+  }
+}
+
+void DenseMap::Refresh(const map::SemanticOcTree& tree, const KeyBox& keys) {
+  const KeyBox inside = Intersect(keys, box_);
+  if (inside.empty) return;
+  const int corner[3] = {0, 0, 0};
+  Fill(tree, tree.getRoot(), 0, corner, inside);
+}
+
+// Descends as OctoMap's search does, into the children whose keys meet `keys`: a missing child of
+// an inner node is unknown, a node without children a leaf (pruned above the finest depth).
+void DenseMap::Fill(const map::SemanticOcTree& tree, const map::SemanticOcTreeNode* node,
+                    unsigned depth, const int corner[3], const KeyBox& keys) {
+  if (node == nullptr || !tree.nodeHasChildren(node) || depth == tree.getTreeDepth()) {
+    Set(keys, CellOf(tree, node));
+    return;
+  }
+  const int half = 1 << (tree.getTreeDepth() - depth - 1);
+  for (unsigned pos = 0; pos < 8; ++pos) {
+    // OctoMap's child index: bit 0 is key[0], bit 1 key[1], bit 2 key[2].
+    const int child[3] = {corner[0] + ((pos & 1U) != 0 ? half : 0),
+                          corner[1] + ((pos & 2U) != 0 ? half : 0),
+                          corner[2] + ((pos & 4U) != 0 ? half : 0)};
+    KeyBox sub{keys.min, keys.max, false};
+    bool meets = true;
+    for (int a = 0; a < 3 && meets; ++a) {
+      const int lo = std::max<int>(child[a], keys.min[a]);
+      const int hi = std::min<int>(child[a] + half - 1, keys.max[a]);
+      meets = lo <= hi;
+      sub.min[a] = static_cast<octomap::key_type>(lo);
+      sub.max[a] = static_cast<octomap::key_type>(hi);
+    }
+    if (!meets) continue;
+    Fill(tree, tree.nodeChildExists(node, pos) ? tree.getNodeChild(node, pos) : nullptr, depth + 1,
+         child, sub);
+  }
+}
+
+void DenseMap::Set(const KeyBox& keys, const Cell& cell) {
+  for (int x = keys.min[0]; x <= keys.max[0]; ++x) {
+    for (int y = keys.min[1]; y <= keys.max[1]; ++y) {
+      const size_t row =
+          (static_cast<size_t>(x - box_.min[0]) * dims_[1] + (y - box_.min[1])) * dims_[2];
+      std::fill(cells_.begin() + static_cast<ptrdiff_t>(row + (keys.min[2] - box_.min[2])),
+                cells_.begin() + static_cast<ptrdiff_t>(row + (keys.max[2] - box_.min[2]) + 1),
+                cell);
     }
   }
 }
