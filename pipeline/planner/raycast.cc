@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "pipeline/core/error.h"
 
@@ -38,16 +39,11 @@ void RaycastOptions::Check() const {
   if (levels < 1 || levels > 8) throw UsageError("--ray-levels", "expected 1 to 8");
 }
 
-RaycastEvaluator::RaycastEvaluator(const map::SemanticOcTree& tree, const world::Aabb& bounds_W,
-                                   const ViewModel& model, const RaycastOptions& options)
+RaycastMap::RaycastMap(const map::SemanticOcTree& tree, const world::Aabb& bounds_W)
     : bounds_W_(bounds_W),
-      model_(model),
       resolution_(tree.getResolution()),
       map_(tree, Grow(BoundsKeys(tree, bounds_W), 1)) {
-  model.Check();
-  options.Check();
   if (map_.num_cells() == 0) return;
-
   const KeyBox inside = BoundsKeys(tree, bounds_W);
   const KeyBox& box = map_.box();
   for (int a = 0; a < 3; ++a) {
@@ -55,7 +51,6 @@ RaycastEvaluator::RaycastEvaluator(const map::SemanticOcTree& tree, const world:
     inside_lo_[a] = inside.min[a] - box.min[a];
     inside_hi_[a] = inside.max[a] - box.min[a];
     centre_W_[a].resize(static_cast<size_t>(dims_[a]));
-    rel_[a].resize(static_cast<size_t>(dims_[a]));
     for (int i = 0; i < dims_[a]; ++i) {
       centre_W_[a][static_cast<size_t>(i)] =
           tree.keyToCoord(static_cast<octomap::key_type>(box.min[a] + i));
@@ -64,22 +59,62 @@ RaycastEvaluator::RaycastEvaluator(const map::SemanticOcTree& tree, const world:
   stride_[2] = 1;
   stride_[1] = dims_[2];
   stride_[0] = static_cast<ptrdiff_t>(dims_[1]) * dims_[2];
+  keep_.resize(map_.num_cells());
+  for (size_t i = 0; i < keep_.size(); ++i) keep_[i] = Keep(map_.at(i));
+}
 
-  trace_.resize(map_.num_cells());
-  for (size_t i = 0; i < trace_.size(); ++i) {
-    const DenseMap::Cell& cell = map_.at(i);
-    TraceCell& t = trace_[i];
-    t.keep = cell.state == VoxelState::kOccupied ? kBlocks : 1.0F - cell.p_occ;
+void RaycastMap::Update(const map::SemanticOcTree& tree,
+                        const std::vector<map::NodeChange>& changes) {
+  if (keep_.empty()) return;
+  refreshed_.clear();
+  map_.Update(tree, changes, &refreshed_);
+  for (const KeyBox& keys : refreshed_) {
+    for (int x = keys.min[0]; x <= keys.max[0]; ++x) {
+      for (int y = keys.min[1]; y <= keys.max[1]; ++y) {
+        const size_t first = map_.Index(octomap::OcTreeKey(
+            static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y), keys.min[2]));
+        const size_t last = first + (keys.max[2] - keys.min[2]);
+        for (size_t i = first; i <= last; ++i) keep_[i] = Keep(map_.at(i));
+      }
+    }
   }
+}
+
+RaycastEvaluator::RaycastEvaluator(const map::SemanticOcTree& tree, const world::Aabb& bounds_W,
+                                   const ViewModel& model, const RaycastOptions& options)
+    : owned_(std::make_unique<RaycastMap>(tree, bounds_W)), map_(owned_.get()), model_(model) {
+  Init(options);
+}
+
+RaycastEvaluator::RaycastEvaluator(const RaycastMap& map, const ViewModel& model,
+                                   const RaycastOptions& options)
+    : map_(&map), model_(model) {
+  Init(options);
+}
+
+void RaycastEvaluator::Update(const map::SemanticOcTree& tree,
+                              const std::vector<map::NodeChange>& changes) {
+  if (!owned_) throw std::logic_error("RaycastEvaluator::Update on a shared map");
+  owned_->Update(tree, changes);
+}
+
+void RaycastEvaluator::Init(const RaycastOptions& options) {
+  const ViewModel& model = model_;
+  model.Check();
+  options.Check();
+  if (map_->empty()) return;
+  const double resolution = map_->resolution();
+  trace_.resize(map_->dense_map().num_cells());
+  for (int a = 0; a < 3; ++a) rel_[a].resize(static_cast<size_t>(map_->dims_[a]));
   hit_bits_.assign((trace_.size() + 63) / 64, 0);
 
   // Grids: the finest has d·δ = spacing·res at the full range; each coarser one doubles δ and
   // halves its reach, down to a reach of about 4 voxels.
-  const double delta_fine = options.spacing * resolution_ / model.range;
+  const double delta_fine = options.spacing * resolution / model.range;
   const double tan_h = std::tan(model.hfov_deg * std::numbers::pi / 360.0);
   const double tan_v = std::tan(model.vfov_deg * std::numbers::pi / 360.0);
   const int max_levels =
-      1 + std::max(0, static_cast<int>(std::floor(std::log2(model.range / (4 * resolution_)))));
+      1 + std::max(0, static_cast<int>(std::floor(std::log2(model.range / (4 * resolution)))));
   const int num_levels = std::min(options.levels, max_levels);
   const double delta_coarse = delta_fine * std::ldexp(1.0, num_levels - 1);
   // Coarsest grid: 2m points per axis at (j - m + 1/2) δ; m so that every finer grid, whose
@@ -124,7 +159,8 @@ VisibleSet RaycastEvaluator::Visible(const View& view) const {
 
 void RaycastEvaluator::Visible(const View& view, VisibleSet& out) const {
   out.voxels.clear();
-  if (trace_.empty() || !bounds_W_.Contains(view.position_W)) return;
+  const RaycastMap& m = *map_;
+  if (trace_.empty() || !m.bounds_W_.Contains(view.position_W)) return;
 
   if (++stamp_ == 0) {  // wrapped: forget all stamps
     for (TraceCell& t : trace_) t.stamp = 0;
@@ -134,15 +170,16 @@ void RaycastEvaluator::Visible(const View& view, VisibleSet& out) const {
   hit_hi_ = 0;
 
   Query q{view.position_W, std::cos(view.yaw), std::sin(view.yaw), Frustum(model_, view), {}};
-  const KeyBox& box = map_.box();
+  const KeyBox& box = m.map_.box();
   for (int a = 0; a < 3; ++a) {
     // The view's cell as OctoMap's coordToKey finds it; inside the copy since the view is in the
     // box.
-    const double key = std::floor((1.0 / resolution_) * view.position_W[a]) + 32768.0;
+    const double key = std::floor((1.0 / m.resolution_) * view.position_W[a]) + 32768.0;
     q.origin_cell[a] =
-        std::clamp(static_cast<int>(key) - static_cast<int>(box.min[a]), 0, dims_[a] - 1);
-    for (int i = 0; i < dims_[a]; ++i) {
-      rel_[a][static_cast<size_t>(i)] = centre_W_[a][static_cast<size_t>(i)] - view.position_W[a];
+        std::clamp(static_cast<int>(key) - static_cast<int>(box.min[a]), 0, m.dims_[a] - 1);
+    for (int i = 0; i < m.dims_[a]; ++i) {
+      rel_[a][static_cast<size_t>(i)] =
+          m.centre_W_[a][static_cast<size_t>(i)] - view.position_W[a];
     }
   }
   const Grid& coarse = levels_.front();
@@ -156,7 +193,7 @@ void RaycastEvaluator::Visible(const View& view, VisibleSet& out) const {
 
   // Counted cells in index order, which is key order; the index is decomposed incrementally.
   if (hit_lo_ > hit_hi_) return;
-  const ptrdiff_t row = dims_[2];
+  const ptrdiff_t row = m.dims_[2];
   ptrdiff_t row_base = 0;
   int x = 0;
   int y = 0;
@@ -169,13 +206,13 @@ void RaycastEvaluator::Visible(const View& view, VisibleSet& out) const {
       bits &= bits - 1;
       while (index >= row_base + row) {
         row_base += row;
-        if (++y == dims_[1]) {
+        if (++y == m.dims_[1]) {
           y = 0;
           ++x;
         }
       }
       const auto i = static_cast<size_t>(index);
-      const DenseMap::Cell& cell = map_.at(i);
+      const DenseMap::Cell& cell = m.map_.at(i);
       VisibleVoxel& v = out.voxels.emplace_back();
       v.key = octomap::OcTreeKey(static_cast<octomap::key_type>(box.min[0] + x),
                                  static_cast<octomap::key_type>(box.min[1] + y),
@@ -234,10 +271,14 @@ uint32_t RaycastEvaluator::NearestRay(const Query& q, const Eigen::Vector3d& w_W
 bool RaycastEvaluator::Segment(const Query& q, const Eigen::Vector3d& dir_W, uint32_t ray,
                                double t_start, double t_end, double& p_vis) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const KeyBox& box = map_.box();
+  const RaycastMap& m = *map_;
+  const KeyBox& box = m.map_.box();
+  const double resolution = m.resolution_;
   // Everything the loop reads lives in locals: stores to the cells could otherwise alias members.
-  const int dims[3] = {dims_[0], dims_[1], dims_[2]};
-  const ptrdiff_t stride[3] = {stride_[0], stride_[1], stride_[2]};
+  const int dims[3] = {m.dims_[0], m.dims_[1], m.dims_[2]};
+  const ptrdiff_t stride[3] = {m.stride_[0], m.stride_[1], m.stride_[2]};
+  const int in_lo[3] = {m.inside_lo_[0], m.inside_lo_[1], m.inside_lo_[2]};
+  const int in_hi[3] = {m.inside_hi_[0], m.inside_hi_[1], m.inside_hi_[2]};
   int i[3];
   int step[3];
   double t_max[3];
@@ -247,7 +288,7 @@ bool RaycastEvaluator::Segment(const Query& q, const Eigen::Vector3d& dir_W, uin
       i[a] = q.origin_cell[a];
     } else {
       const double p = q.origin_W[a] + t_start * dir_W[a];
-      i[a] = static_cast<int>(std::floor((1.0 / resolution_) * p) + 32768.0) - box.min[a];
+      i[a] = static_cast<int>(std::floor((1.0 / resolution) * p) + 32768.0) - box.min[a];
       if (i[a] < 0 || i[a] >= dims[a]) return false;
     }
     const double d = dir_W[a];
@@ -258,12 +299,14 @@ bool RaycastEvaluator::Segment(const Query& q, const Eigen::Vector3d& dir_W, uin
       continue;
     }
     step[a] = d > 0 ? 1 : -1;
-    const double border = centre_W_[a][static_cast<size_t>(i[a])] + step[a] * resolution_ * 0.5;
+    const double border =
+        m.centre_W_[a][static_cast<size_t>(i[a])] + step[a] * resolution * 0.5;
     t_max[a] = (border - q.origin_W[a]) / d;
-    t_delta[a] = resolution_ / std::abs(d);
+    t_delta[a] = resolution / std::abs(d);
   }
   const uint32_t stamp = stamp_;
   TraceCell* const cells = trace_.data();
+  const float* const keeps = m.keep_.data();
   uint64_t* const bits = hit_bits_.data();
   size_t lo = hit_lo_;
   size_t hi = hit_hi_;
@@ -283,8 +326,8 @@ bool RaycastEvaluator::Segment(const Query& q, const Eigen::Vector3d& dir_W, uin
     TraceCell& t = cells[index];
     if (t.stamp != stamp) {  // first visit this query: which ray decides the cell
       t.stamp = stamp;
-      const bool in_box = ix >= inside_lo_[0] && ix <= inside_hi_[0] && iy >= inside_lo_[1] &&
-                          iy <= inside_hi_[1] && iz >= inside_lo_[2] && iz <= inside_hi_[2];
+      const bool in_box = ix >= in_lo[0] && ix <= in_hi[0] && iy >= in_lo[1] && iy <= in_hi[1] &&
+                          iz >= in_lo[2] && iz <= in_hi[2];
       t.ray = in_box ? NearestRay(q, Eigen::Vector3d(rel_[0][static_cast<size_t>(ix)],
                                                      rel_[1][static_cast<size_t>(iy)],
                                                      rel_[2][static_cast<size_t>(iz)]))
@@ -297,7 +340,7 @@ bool RaycastEvaluator::Segment(const Query& q, const Eigen::Vector3d& dir_W, uin
       hi = std::max(hi, u >> 6);
       t.p_vis = static_cast<float>(p);
     }
-    const float keep = t.keep;
+    const float keep = keeps[index];
     if (keep < 0) {  // occupied: seen, and nothing behind it
       open = false;
       break;

@@ -38,14 +38,16 @@ Visibility::Visibility(const map::SemanticOcTree& tree, const world::Aabb& bound
       threads_(std::max(1, threads)) {
   model.Check();
   if (evaluator == Evaluator::kRaycast) {
-    // Each thread's evaluator has its own dense copy and scratch; building them concurrently
-    // only reads the tree.
-    raycast_.resize(static_cast<size_t>(threads_));
-    RunInParallel(threads_, [&](int t) {
-      raycast_[static_cast<size_t>(t)] =
-          std::make_unique<RaycastEvaluator>(tree, bounds_W, model, raycast);
-    });
+    // One copy of the map; each thread's evaluator has its own ray grids and scratch.
+    map_ = std::make_unique<RaycastMap>(tree, bounds_W);
+    for (int t = 0; t < threads_; ++t) {
+      raycast_.push_back(std::make_unique<RaycastEvaluator>(*map_, model, raycast));
+    }
   }
+}
+
+void Visibility::Update(const std::vector<map::NodeChange>& changes) {
+  if (map_) map_->Update(tree_, changes);
 }
 
 VisibleSet Visibility::Visible(const View& view) const {

@@ -21,14 +21,22 @@ std::optional<Evaluator> ParseEvaluator(const std::string& name);
 Evaluator EvaluatorFromName(const std::string& name);
 const char* EvaluatorName(Evaluator evaluator);
 
-// Either gain evaluator behind one call, built once per planning iteration (the map and the box
-// must outlive it and not change while it is used). With `threads` > 1 the raycast evaluator is
-// built once per thread (in parallel) and ForEachVisible spreads views over the threads; every
-// set equals the one Visible gives. The calls themselves are not thread-safe.
+// Either gain evaluator behind one call. With `threads` > 1 ForEachVisible spreads views over
+// the threads; every set equals the one Visible gives. The calls themselves are not thread-safe.
+// The tree and the box must outlive it. The raycast evaluator reads a copy of the box made at
+// construction (one copy, shared by all threads): either build a Visibility per planning
+// iteration and leave the tree alone while it lives, or keep one across iterations and call
+// Update with the changes of every frame integrated since it was built or last updated; its sets
+// then equal those of one built afresh on the tree.
 class Visibility {
  public:
   Visibility(const map::SemanticOcTree& tree, const world::Aabb& bounds_W, const ViewModel& model,
              Evaluator evaluator, const RaycastOptions& raycast = {}, int threads = 1);
+
+  // After the tree has taken `changes` (all of them: one frame's, or several frames' in order),
+  // brings the raycast copy up to date (the exhaustive evaluator reads the tree itself). Not
+  // concurrently with queries.
+  void Update(const std::vector<map::NodeChange>& changes);
 
   VisibleSet Visible(const View& view) const;
   // Calls fn(i, visible set of views[i]) once per view, concurrently from up to `threads` threads
@@ -44,6 +52,7 @@ class Visibility {
   ViewModel model_;
   Evaluator evaluator_;
   int threads_;
+  std::unique_ptr<RaycastMap> map_;                         // kRaycast: shared by the threads
   std::vector<std::unique_ptr<RaycastEvaluator>> raycast_;  // kRaycast: one per thread
 };
 
