@@ -1,6 +1,7 @@
 #include "pipeline/planner/dense_map.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "pipeline/core/error.h"
@@ -104,22 +105,62 @@ DenseMap::DenseMap(const map::SemanticOcTree& tree, const KeyBox& box) : box_(bo
   }
 }
 
+namespace {
+
+// The nodes from the root down to the last key looked up, so that the next lookup, which in a
+// frame's change list usually shares most of its path, descends only from where the keys part.
+struct TreePath {
+  const map::SemanticOcTreeNode* node[17] = {};  // node[d]: depth d (nullptr: unknown)
+  octomap::OcTreeKey key{0, 0, 0};
+  int valid = -1;  // node[0 .. valid] hold the path of `key`
+
+  // The node of depth `depth` holding `key`, or the leaf (or unknown) above it; `found` is its
+  // depth. Descends as OctoMap's search does.
+  const map::SemanticOcTreeNode* Find(const map::SemanticOcTree& tree,
+                                      const octomap::OcTreeKey& k, unsigned depth,
+                                      unsigned& found) {
+    if (valid < 0) {
+      node[0] = tree.getRoot();
+      valid = 0;
+    }
+    // Nodes of depth d are shared by keys that agree in their top d bits.
+    const unsigned diff = static_cast<unsigned>((k[0] ^ key[0]) | (k[1] ^ key[1]) | (k[2] ^ key[2]));
+    const int common = 16 - std::bit_width(diff);
+    unsigned d = static_cast<unsigned>(std::min(common, valid));
+    const map::SemanticOcTreeNode* n = node[d];
+    while (d < depth && n != nullptr && tree.nodeHasChildren(n)) {
+      const unsigned pos = octomap::computeChildIdx(k, static_cast<int>(15 - d));
+      n = tree.nodeChildExists(n, pos) ? tree.getNodeChild(n, pos) : nullptr;
+      node[++d] = n;
+    }
+    key = k;
+    valid = static_cast<int>(d);
+    found = d;
+    return n;
+  }
+};
+
+}  // namespace
+
 void DenseMap::Update(const map::SemanticOcTree& tree,
                       const std::vector<map::NodeChange>& changes, std::vector<KeyBox>* refreshed) {
   if (box_.empty) return;
+  TreePath path;
   for (const map::NodeChange& change : changes) {
-    const KeyBox keys = Intersect(NodeKeys(change.key, change.depth), box_);
+    const unsigned depth = std::min<unsigned>(change.depth, 16);
+    const KeyBox keys = Intersect(NodeKeys(change.key, depth), box_);
     if (keys.empty) continue;
-    Refresh(tree, keys);
+    unsigned found = 0;
+    const map::SemanticOcTreeNode* node = path.Find(tree, change.key, depth, found);
+    if (node == nullptr || !tree.nodeHasChildren(node)) {
+      Set(keys, CellOf(tree, node));  // one state for the whole node (or the leaf above it)
+    } else {  // the node has been expanded since: its voxels may differ
+      const KeyBox cube = NodeKeys(change.key, found);
+      const int corner[3] = {cube.min[0], cube.min[1], cube.min[2]};
+      Fill(tree, node, found, corner, keys);
+    }
     if (refreshed != nullptr) refreshed->push_back(keys);
   }
-}
-
-void DenseMap::Refresh(const map::SemanticOcTree& tree, const KeyBox& keys) {
-  const KeyBox inside = Intersect(keys, box_);
-  if (inside.empty) return;
-  const int corner[3] = {0, 0, 0};
-  Fill(tree, tree.getRoot(), 0, corner, inside);
 }
 
 // Descends as OctoMap's search does, into the children whose keys meet `keys`: a missing child of

@@ -64,8 +64,6 @@ class DenseMap {
   // outside the box).
   void Update(const map::SemanticOcTree& tree, const std::vector<map::NodeChange>& changes,
               std::vector<KeyBox>* refreshed = nullptr);
-  // Reads the cells of `keys` (inside the box) again from `tree`.
-  void Refresh(const map::SemanticOcTree& tree, const KeyBox& keys);
 
   const KeyBox& box() const { return box_; }
   int size(int axis) const { return dims_[axis]; }

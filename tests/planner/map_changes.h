@@ -55,8 +55,8 @@ inline void RandomSemantics(map::SemanticOcTree& tree, const octomap::OcTreeKey&
 // A frame of random edits around `centre_W` (within `radius` m; the caller puts some of them
 // outside the box under test): single voxels set free or occupied with new semantics (pruning as
 // OctoMap does), whole aligned cubes of 2^k voxels per axis set to one state so that they prune
-// and then relabelled as one node (depth < 16), and single voxels inside pruned cubes (which
-// expand them).
+// and then relabelled as one node (depth < 16), some then expanded again by a change of one of
+// their voxels later in the same frame, and semantics-only edits on whatever node holds a key.
 inline std::vector<map::NodeChange> RandomFrame(map::SemanticOcTree& tree,
                                                 const Eigen::Vector3d& centre_W, double radius,
                                                 std::mt19937& rng) {
@@ -115,6 +115,15 @@ inline std::vector<map::NodeChange> RandomFrame(map::SemanticOcTree& tree,
         if (FoundDepth(tree, corner) < 16) {  // relabel the pruned node as a whole
           RandomSemantics(tree, corner, rng);
           changes.push_back(Change(tree, corner, Kind::kSemantics));
+          if (rng() % 2 == 0) {  // then one voxel of it again, which expands the node
+            const octomap::OcTreeKey v(static_cast<octomap::key_type>(corner[0] + rng() % span),
+                                       static_cast<octomap::key_type>(corner[1] + rng() % span),
+                                       static_cast<octomap::key_type>(corner[2] + rng() % span));
+            tree.setNodeValue(v, value > 0 ? log_odds[0] : log_odds[3]);
+            map::NodeChange c = Change(tree, v, Kind::kFree);
+            c.depth = 16;
+            changes.push_back(c);
+          }
         }
         break;
       }

@@ -17,6 +17,7 @@
 #include "pipeline/planner/raycast.h"
 #include "pipeline/planner/visibility.h"
 #include "pipeline/world/world.h"
+#include "tests/planner/map_changes.h"
 #include "tests/planner/synthetic_room.h"
 
 namespace semexp::planner {
@@ -110,6 +111,33 @@ TEST(RaycastTiming, DISABLED_BuildAndQuery) {
                   threads, best_t);
     }
   }
+}
+
+// Keeping the copy in step with integrator-like scans of the room, against building it afresh.
+TEST(RaycastTiming, DISABLED_UpdateAgainstBuild) {
+  map::SemanticOcTree tree = test::MakeRoom();
+  const world::Aabb bounds = test::RoomBounds();
+  RaycastMap persistent(tree, bounds);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> x(0.5, 5.5), z(0.4, 2.1), yaw(-180, 180);
+  double update_ms = 0;
+  double build_ms = 0;
+  size_t changes = 0;
+  constexpr int kFrames = 40;
+  for (int frame = 0; frame < kFrames; ++frame) {
+    const std::vector<map::NodeChange> c =
+        test::ScanFrame(tree, Eigen::Vector3d(x(rng), x(rng), z(rng)), yaw(rng), rng);
+    changes += c.size();
+    const double t0 = ThreadMs();
+    persistent.Update(tree, c);
+    const double t1 = ThreadMs();
+    const RaycastMap fresh(tree, bounds);
+    build_ms += ThreadMs() - t1;
+    update_ms += t1 - t0;
+  }
+  std::printf("%zu cells; per frame: %zu changes, update %.3f ms, build afresh %.3f ms (CPU)\n",
+              persistent.dense_map().num_cells(), changes / kFrames, update_ms / kFrames,
+              build_ms / kFrames);
 }
 
 }  // namespace
