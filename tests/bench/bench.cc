@@ -29,6 +29,7 @@
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/map/integrator.h"
+#include "pipeline/map/map_change.h"
 #include "pipeline/map/ray.h"
 #include "pipeline/planner/exhaustive.h"
 #include "pipeline/planner/explore.h"
@@ -434,17 +435,36 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
 
   std::vector<double> t_fast, t_fast1, t_slow;  // raycast on explore.threads and on 1 thread
   bool threads_identical = true;
-  std::vector<double> t_build;  // raycast: building the evaluator's dense copy of the map
+  // The raycast evaluators persist over the run as the planning loop keeps them: built once (on
+  // the empty map, before the first frame), then brought up to date with each iteration's
+  // changes; that update is part of the timed per-set work, the build is not.
+  const auto b0 = Clock::now();
+  planner::Visibility fast_visibility(tree, in.world.bounds, explore.view,
+                                      planner::Evaluator::kRaycast, {}, explore.threads);
+  planner::Visibility fast1_visibility(tree, in.world.bounds, explore.view,
+                                       planner::Evaluator::kRaycast, {}, 1);
+  const double initial_build_s = Seconds(b0, Clock::now());
+  std::vector<map::NodeChange> changes, frame_changes;  // this iteration's frames
+  std::vector<double> t_update;  // raycast on explore.threads: the per-iteration update
+  size_t changes_total = 0;
   int sets = 0, agree = 0, agree_all = 0, candidates = 0;
   size_t next_frame = 0;
   for (size_t idx = 0; idx < iterations.size(); ++idx) {
     const int iteration = iterations[idx];
+    changes.clear();
     while (next_frame < in.flight.frames.size() &&
            in.flight.frames[next_frame].iteration < iteration) {
-      integrator.Integrate(in.clouds[next_frame], nullptr);
+      frame_changes.clear();
+      integrator.Integrate(in.clouds[next_frame], nullptr, &frame_changes);
+      changes.insert(changes.end(), frame_changes.begin(), frame_changes.end());
       ++next_frame;
     }
-    if (idx % static_cast<size_t>(every) != 0) continue;
+    changes_total += changes.size();
+    if (idx % static_cast<size_t>(every) != 0) {  // keep the evaluators in step, untimed
+      fast_visibility.Update(changes);
+      fast1_visibility.Update(changes);
+      continue;
+    }
     std::vector<Candidate> nodes;
     auto q = database.Prepare(
         "SELECT parent, x, y, z, yaw FROM candidates WHERE iteration = ? ORDER BY node");
@@ -456,17 +476,27 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
       c.view.yaw = q.Double(4);
       nodes.push_back(c);
     }
-    if (nodes.size() < 2) continue;
+    if (nodes.size() < 2) {
+      fast_visibility.Update(changes);
+      fast1_visibility.Update(changes);
+      continue;
+    }
 
     // Best node per utility by branch gain, as the planner and counterfactual replay pick it:
-    // every candidate's gains in one batch over `threads` threads, then the branches.
-    auto best_views = [&](planner::Evaluator evaluator, int threads, double& seconds) {
+    // every candidate's gains in one batch over the evaluator's threads, then the branches. The
+    // exhaustive evaluator is built per set as before (it reads the tree); a raycast one is
+    // updated with the iteration's changes first.
+    auto best_views = [&](planner::Visibility* persistent, planner::Evaluator evaluator,
+                          double& seconds) {
       const auto t0 = Clock::now();
-      const planner::Visibility visibility(tree, in.world.bounds, explore.view, evaluator, {},
-                                           threads);
-      if (evaluator == planner::Evaluator::kRaycast && threads == explore.threads) {
-        t_build.push_back(Seconds(t0, Clock::now()));
+      std::optional<planner::Visibility> one_shot;
+      if (persistent != nullptr) {
+        persistent->Update(changes);
+        if (persistent == &fast_visibility) t_update.push_back(Seconds(t0, Clock::now()));
+      } else {
+        one_shot.emplace(tree, in.world.bounds, explore.view, evaluator);
       }
+      const planner::Visibility& visibility = persistent != nullptr ? *persistent : *one_shot;
       std::vector<planner::View> views;  // the candidates (node 0, the root, has no gain)
       for (size_t i = 1; i < nodes.size(); ++i) views.push_back(nodes[i].view);
       std::vector<std::array<double, planner::kNumUtilities>> gains(nodes.size());
@@ -494,9 +524,9 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
       return best;
     };
     double fast_s = 0, fast1_s = 0, slow_s = 0;
-    const auto fast = best_views(planner::Evaluator::kRaycast, explore.threads, fast_s);
-    const auto fast1 = best_views(planner::Evaluator::kRaycast, 1, fast1_s);
-    const auto slow = best_views(planner::Evaluator::kExhaustive, 1, slow_s);
+    const auto fast = best_views(&fast_visibility, planner::Evaluator::kRaycast, fast_s);
+    const auto fast1 = best_views(&fast1_visibility, planner::Evaluator::kRaycast, fast1_s);
+    const auto slow = best_views(nullptr, planner::Evaluator::kExhaustive, slow_s);
     t_fast.push_back(fast_s);
     t_fast1.push_back(fast1_s);
     t_slow.push_back(slow_s);
@@ -527,7 +557,11 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
   g["threads_identical"] = threads_identical;
   g["raycast_median_s_per_set"] = Median(t_fast);
   g["raycast_1_thread_median_s_per_set"] = Median(t_fast1);
-  g["raycast_build_share"] = Sum(t_build) / Sum(t_fast);
+  g["raycast_update_share"] = Sum(t_update) / Sum(t_fast);
+  g["raycast_update_median_ms"] = 1e3 * Median(t_update);
+  g["raycast_initial_build_s"] = initial_build_s;
+  g["changes_per_iteration"] =
+      iterations.empty() ? 0.0 : static_cast<double>(changes_total) / iterations.size();
   g["exhaustive_median_s_per_set"] = Median(t_slow);
   g["raycast_ms_per_candidate"] = 1e3 * Sum(t_fast) / std::max(1, candidates);
   g["exhaustive_ms_per_candidate"] = 1e3 * Sum(t_slow) / std::max(1, candidates);
@@ -671,7 +705,7 @@ void WriteMarkdown(const json& j, const fs::path& path) {
   // Manual timers (the bench's own passes); run.sh appends a perf profile when perf works.
   const json& t = j["details"]["traversal"];
   const double trav = t["share_of_integrate"].get<double>();
-  const double build = g["raycast_build_share"].get<double>();
+  const double update = g["raycast_update_share"].get<double>();
   const int per_set = g["candidates"].get<int>() / std::max(1, g["candidate_sets"].get<int>());
   md << "\n## Where the time goes\n\n"
      << "- Fusion (semexp Integrator, " << Fmt(t["integrate_s"]) << " s for all frames in this "
@@ -682,9 +716,10 @@ void WriteMarkdown(const json& j, const fs::path& path) {
      << "step over " << t["voxel_steps"] << " steps; the remaining " << Fmt(json(100 * (1 - trav)))
      << " % is grid marking, the grid scan, the tree updates in key order and semantic fusion.\n"
      << "- Gain (raycast, " << Fmt(json(1e3 * g["raycast_median_s_per_set"].get<double>()))
-     << " ms per candidate set): building the evaluator's dense copy of the map takes "
-     << Fmt(json(100 * build)) << " %, the " << per_set << " queries per set "
-     << Fmt(json(100 * (1 - build))) << " %.\n";
+     << " ms per candidate set; the evaluator persists over the run): updating its copy of the "
+     << "map with the iteration's changes (" << Fmt(g["changes_per_iteration"])
+     << " per iteration) takes " << Fmt(json(100 * update)) << " %, the " << per_set
+     << " queries per set " << Fmt(json(100 * (1 - update))) << " %.\n";
 }
 
 int Main(int argc, char** argv) {
