@@ -191,6 +191,10 @@ void RunExplore(ExploreOptions options, app::StageContext& ctx) {
   map::SemanticOcTree tree(options.integrator.resolution);
   map::Integrator integrator(tree, options.integrator);
   const cloud::AnnotateOptions annotate;  // semexp-annotate's defaults
+  // The planner's copy of the map, built once and updated with each frame's changes.
+  Visibility visibility(tree, world.bounds, options.view, EvaluatorFromName(options.evaluator),
+                        {}, options.threads);
+  std::vector<map::NodeChange> changes;
 
   StagingDir staging(ctx.run_dir / "flight");
   io::Flight header;
@@ -215,7 +219,10 @@ void RunExplore(ExploreOptions options, app::StageContext& ctx) {
     const segmentation::FrameSegmentation seg = segmentation::SegmentSynthetic(
         noise, camera, sensed.labels, sensed.depth,
         segmentation::FrameSeed(options.segment_seed, frame.timestamp));
-    integrator.Integrate(cloud::Backproject(camera, T_W_C, sensed.depth, &seg, annotate), nullptr);
+    changes.clear();
+    integrator.Integrate(cloud::Backproject(camera, T_W_C, sensed.depth, &seg, annotate), nullptr,
+                         &changes);
+    visibility.Update(changes);
     writer.AddFrame(frame, sensed.rgb, sensed.depth, &sensed.labels, &sensed.instances);
   };
 
@@ -227,7 +234,6 @@ void RunExplore(ExploreOptions options, app::StageContext& ctx) {
   }
 
   const Rrt rrt(tree, world.bounds, options.planner);
-  const Evaluator evaluator = EvaluatorFromName(options.evaluator);
   std::vector<View> reseed;
   std::string reason = "iterations";
   int last_recorded = 0;
@@ -235,7 +241,6 @@ void RunExplore(ExploreOptions options, app::StageContext& ctx) {
   for (int it = 1; it <= options.iterations; ++it) {
     std::mt19937_64 rng(StreamSeed(options.seed, static_cast<uint64_t>(it)));
     const auto start = std::chrono::steady_clock::now();
-    const Visibility visibility(tree, world.bounds, options.view, evaluator, {}, options.threads);
     const Plan plan =
         rrt.Grow(current, reseed,
                  UtilityGains(visibility, utility, options.utility_params, tree.getResolution()),

@@ -225,14 +225,18 @@ void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
   if (verify) RequireLoopMap(states.header(), explore.integrator, ctx.run_dir);
   const map::SemanticOcTree& tree = states.tree();
   const Rrt rrt(tree, world.bounds, explore.planner);
-  const Evaluator evaluator = EvaluatorFromName(explore.evaluator);
+  // The planner's copy of the map, built once and updated with each frame's changes.
+  Visibility visibility(tree, world.bounds, explore.view, EvaluatorFromName(explore.evaluator), {},
+                        explore.threads);
+  const RunMapStates::OnFrame update = [&visibility](const std::vector<map::NodeChange>& c) {
+    visibility.Update(c);
+  };
   std::vector<Score> scores;
   View current{world.start_position, world.start_yaw};
   std::vector<View> reseed;
   Progress progress("replay", recorded.size(), ctx.progress);
   for (const RecordedIteration& r : recorded) {
-    states.AdvanceBefore(r.iteration);  // every frame of the earlier iterations
-    const Visibility visibility(tree, world.bounds, explore.view, evaluator, {}, explore.threads);
+    states.AdvanceBefore(r.iteration, update);  // every frame of the earlier iterations
     if (verify) {
       reseed = VerifyDecision(r, current, reseed, rrt, visibility, tree.getResolution(), explore,
                               ctx.run_dir);
