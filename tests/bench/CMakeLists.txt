@@ -8,4 +8,6 @@ set_target_properties(semexp_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 semexp_warnings(semexp_bench)
 
 # `cmake --build BUILD --target bench` builds the bench and the stages its inputs need.
-add_custom_target(bench DEPENDS semexp_bench semexp-explore semexp-segment semexp-annotate)
+add_custom_target(bench DEPENDS semexp_bench semexp-explore semexp-segment semexp-annotate
+                  semexp-fuse semexp-replay semexp-metrics semexp-render semexp-report
+                  semexp-experiment)

@@ -30,6 +30,7 @@
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/map/integrator.h"
+#include "pipeline/io/map_log.h"
 #include "pipeline/map/map_change.h"
 #include "pipeline/map/ray.h"
 #include "pipeline/planner/exhaustive.h"
@@ -432,8 +433,9 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
     auto q = database.Prepare("SELECT iteration FROM iterations ORDER BY iteration");
     while (q.Step()) iterations.push_back(static_cast<int>(q.Int64(0)));
   }
-  map::SemanticOcTree tree(explore.integrator.resolution);
-  map::Integrator integrator(tree, explore.integrator);
+  // The map states the loop planned on, from the run's map-state log (semexp-fuse's).
+  io::MapStates states(in.run / "map" / "changes.log");
+  const map::SemanticOcTree& tree = states.tree();
   const double res = tree.getResolution();
 
   std::vector<double> t_fast, t_fast1, t_slow;  // raycast on explore.threads and on 1 thread
@@ -447,7 +449,7 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
   planner::Visibility fast1_visibility(tree, in.world.bounds, explore.view,
                                        planner::Evaluator::kRaycast, {}, 1);
   const double initial_build_s = Seconds(b0, Clock::now());
-  std::vector<map::NodeChange> changes, frame_changes;  // this iteration's frames
+  std::vector<map::NodeChange> changes;  // this iteration's frames
   std::vector<double> t_update;  // raycast on explore.threads: the per-iteration update
   size_t changes_total = 0;
   int sets = 0, agree = 0, agree_all = 0, candidates = 0;
@@ -457,9 +459,8 @@ json BenchGain(const Inputs& in, db::Database& database, int every) {
     changes.clear();
     while (next_frame < in.flight.frames.size() &&
            in.flight.frames[next_frame].iteration < iteration) {
-      frame_changes.clear();
-      integrator.Integrate(in.clouds[next_frame], nullptr, &frame_changes);
-      changes.insert(changes.end(), frame_changes.begin(), frame_changes.end());
+      if (!states.Next()) throw std::runtime_error(in.run.string() + ": changes.log ends early");
+      changes.insert(changes.end(), states.changes().begin(), states.changes().end());
       ++next_frame;
     }
     changes_total += changes.size();

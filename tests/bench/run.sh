@@ -11,12 +11,14 @@ run=$out/run
 mkdir -p "$out"
 # The run is deterministic (seed 1): redo it only when missing or made with other iterations.
 stamp=$run/.bench_iterations
-if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$iterations" ] || [ ! -d "$run/clouds" ]; then
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$iterations" ] || [ ! -d "$run/clouds" ] ||
+  [ ! -f "$run/map/changes.log" ]; then
   rm -rf "$run"
   "$bin/semexp-explore" --world data/worlds/paper_house.json --utility svoi \
     --iterations "$iterations" --seed 1 --run "$run" --quiet
   "$bin/semexp-segment" --run "$run" --backend synthetic --quiet
   "$bin/semexp-annotate" --run "$run" --quiet
+  "$bin/semexp-fuse" --run "$run" --quiet  # its map-state log feeds the gain measurement
   echo "$iterations" >"$stamp"
 fi
 # make paper's experiment timed as it runs, into an empty runs directory: what `make paper` does

@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "pipeline/map/map_io.h"
+#include "pipeline/io/map_io.h"
 #include "pipeline/planner/raycast.h"
 #include "pipeline/planner/visibility.h"
 #include "pipeline/world/world.h"
@@ -50,7 +50,7 @@ TimingMap LoadTimingMap() {
     return m;
   }
   const std::filesystem::path dir(run);
-  m.tree = map::ReadSemanticTree(dir / "map" / "explore_final.ot");
+  m.tree = io::ReadSemanticTree(dir / "map" / "explore_final.ot");
   m.bounds = world::LoadWorld(dir / "world.json").bounds;
   return m;
 }
