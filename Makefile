@@ -41,7 +41,7 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# Issue 9: the test suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (g++,
+# The test suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (g++,
 # -O1 -g, own build dir; the bench stays out). Any report fails: UBSan does not recover, leaks are
 # checked at exit (tests/sanitize/lsan.supp: third-party leaks only, each with its reason), and
 # every report, including one in a stage a test spawned and expected to fail, is written to
@@ -105,7 +105,7 @@ demo: build
 	@echo "semexp: demo flight in $(DEMO_RUN)/flight, semantic map $(DEMO_RUN)/map/map.ot" \
 	  "(map_color.ot for octovis, map.bt for any OctoMap tool), records in $(DEMO_RUN)/run.db"
 
-# Issue 8's measurements (tests/bench): builds only the bench and the stages its input run needs
+# The benchmarks (tests/bench, docs/performance.md): builds only the bench and the stages its input run needs
 # (Release), makes a paper-house exploration of BENCH_ITERATIONS and writes
 # reports/bench/bench.{json,md}. Timings are noisy while the machine is busy.
 BENCH_ITERATIONS ?= 120
@@ -113,7 +113,7 @@ bench: configure
 	cmake --build $(BUILD) -j $(JOBS) --target bench
 	tests/bench/run.sh $(BUILD) $(BENCH_ITERATIONS)
 
-# Issue 9: libFuzzer harnesses (tests/fuzz/, README "Fuzzing"), clang + ASan/UBSan in their own
+# libFuzzer harnesses (tests/fuzz/, docs/testing.md), clang + ASan/UBSan in their own
 # build dir. `make fuzz` runs each harness FUZZ_SECONDS (FUZZ_FORMATS: a subset), two at a time;
 # `make fuzz-smoke` is CI's short run. Findings land in FUZZ_BUILD/fuzz-work/findings/ and fail it.
 FUZZ_BUILD   ?= build-fuzz

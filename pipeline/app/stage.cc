@@ -39,7 +39,7 @@ Stage::Stage(std::string name, std::string description, WorkDir dir)
   // every frame (16 % of semexp-segment's CPU); keep them on the heap instead.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  // --help shows every option with its default (DESIGN §3).
+  // --help shows every option with its default (docs/architecture.md).
   app_.option_defaults()->always_capture_default();
   app_.config_formatter(MakeYamlConfig());
   app_.allow_config_extras(CLI::config_extras_mode::error);

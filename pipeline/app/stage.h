@@ -14,7 +14,7 @@ namespace semexp::app {
 
 namespace fs = std::filesystem;
 
-// Options every stage has (DESIGN §3).
+// Options every stage has (docs/architecture.md).
 struct CommonOptions {
   std::string run_dir;            // --run: the run directory the stage reads and writes
   std::string config;             // --config: YAML file of stage options (command line wins)

@@ -6,7 +6,7 @@
 
 namespace semexp {
 
-// Pinhole depth camera with the flight.yaml camera block's fields (DESIGN §4). Pixel (u, v) has
+// Pinhole depth camera with the flight.yaml camera block's fields (schemas/flight.md). Pixel (u, v) has
 // its centre at integer coordinates, as in OpenCV and TUM: a point p_C projects to
 // u = fx * x / z + cx, v = fy * y / z + cy.
 struct PinholeCamera {

@@ -5,7 +5,7 @@
 
 namespace semexp {
 
-// Exit codes shared by every stage (DESIGN §3).
+// Exit codes shared by every stage (docs/architecture.md).
 enum class ExitCode : int {
   kOk = 0,      // done
   kFailed = 1,  // bad input data, I/O

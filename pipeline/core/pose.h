@@ -30,7 +30,7 @@ inline Eigen::Matrix3d R_B_C() {
 }
 
 // T_W_C of a camera at `position` with heading `yaw` (radians about world z), pitch and roll 0:
-// the view model of the planner (DESIGN §5).
+// the view model of the planner (schemas/options.md).
 inline Transform CameraFromYaw(const Eigen::Vector3d& position, double yaw) {
   Transform T_W_C = Transform::Identity();
   T_W_C.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_B_C();

@@ -1,5 +1,5 @@
-# The paper's experiment (DESIGN §6, the authors' Table 4): one run per configuration and seed.
-# Data, not code: `make paper` (issue 5) generates its make rules from this file, and a cluster
+# The paper's experiment (the authors' Table 4): one run per configuration and seed.
+# Data, not code: `make paper` generates its make rules from this file, and a cluster
 # workflow engine can schedule the same runs. Every run directory is self-contained.
 format: semexp-experiment/1
 name: paper

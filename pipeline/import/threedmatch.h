@@ -20,7 +20,7 @@ struct ThreeDMatchOptions {
   double depth_scale = 1000;  // depth PNG value per metre (3DMatch: millimetres)
   double frame_rate = 30;     // synthetic stamps: 1000 s × seq number + frame number / frame_rate
   double min_range = 0.3;     // flight.yaml min_range: nearer depth is not mapped
-  double max_range = 5.0;     // flight.yaml max_range: the mapping range (DESIGN §5: 5 m)
+  double max_range = 5.0;     // flight.yaml max_range: the mapping range (the paper's 5 m)
 
   // Throws UsageError naming the option.
   void Check() const;

@@ -23,7 +23,7 @@ struct TumOptions {
   double max_pose_gap = 0.25;  // no pose between ground-truth samples further apart (s)
   double depth_scale = 5000;   // depth PNG value per metre (TUM: 5000)
   double min_range = 0.3;      // flight.yaml min_range: nearer depth is not mapped (Kinect ≈ 0.5)
-  double max_range = 5.0;      // flight.yaml max_range: the mapping range (DESIGN §5: 5 m)
+  double max_range = 5.0;      // flight.yaml max_range: the mapping range (the paper's 5 m)
 
   // The camera of the flight: preset or camera file, with depth_scale and ranges.
   PinholeCamera Camera() const;

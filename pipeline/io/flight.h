@@ -13,7 +13,7 @@ namespace semexp::io {
 
 namespace fs = std::filesystem;
 
-// One frame of a flight (DESIGN §4): images share the frame's timestamp.
+// One frame of a flight (schemas/flight.md): images share the frame's timestamp.
 struct FlightFrame {
   std::string timestamp;  // as in the listings; file stems are "<timestamp>.png"
   double time = 0;        // seconds

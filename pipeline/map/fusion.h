@@ -6,7 +6,7 @@
 
 namespace semexp::map {
 
-// Semantic fusion rules (DESIGN §5). Labels are class id + 1, 0 = none.
+// Semantic fusion rules (schemas/options.md). Labels are class id + 1, 0 = none.
 
 // Max fusion (the paper's, after semantic_slam), for one observation (label > 0):
 //   voxel unlabelled          → take the observation;

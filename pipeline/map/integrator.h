@@ -16,7 +16,7 @@ namespace semexp::map {
 
 enum class Fusion { kMax, kBayes };
 
-// Occupancy and integration parameters (DESIGN §5; defaults = the paper).
+// Occupancy and integration parameters (defaults = the paper; schemas/options.md).
 struct IntegratorOptions {
   double resolution = 0.15;  // voxel edge (m)
   double prob_hit = 0.7;     // occupancy update of a ray's end voxel

@@ -7,7 +7,7 @@
 namespace semexp::map {
 namespace {
 
-static_assert(sizeof(SemanticOcTreeNode) == 24, "node layout grew: check issue 8's memory budget");
+static_assert(sizeof(SemanticOcTreeNode) == 24, "node layout grew: check the memory budget (docs/performance.md)");
 
 template <typename T>
 void Put(std::ostream& s, const T& value) {

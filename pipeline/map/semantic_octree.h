@@ -24,7 +24,7 @@ struct TopK {
 
 // An OctoMap occupancy node with the paper's semantic fields (§3.2.3): class (its colour follows
 // from the label set), confidence and visits. 24 bytes: the 8-bit label and 16-bit visits sit in
-// the base node's tail padding, so max fusion costs 1.5x a stock OcTreeNode (issue 8's budget).
+// the base node's tail padding, so max fusion costs 1.5x a stock OcTreeNode (the memory budget of docs/performance.md).
 // Bayesian fusion keeps its top-k in a pool owned by the tree; `topk` indexes it (0 = none).
 class SemanticOcTreeNode : public octomap::OcTreeNode {
  public:

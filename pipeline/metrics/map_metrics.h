@@ -11,7 +11,7 @@
 
 namespace semexp::metrics {
 
-// Thresholds of the per-object counts (DESIGN §5).
+// Thresholds of the per-object counts (schemas/options.md).
 struct Thresholds {
   double confidence = 0.7;      // a voxel is confidently labelled at or above this
   int visits = 3;               // ... or when observed in at least this many frames
@@ -36,7 +36,7 @@ struct ClassMetrics {
   std::optional<double> iou;
 };
 
-// Metrics of one map state over a grid (DESIGN §5).
+// Metrics of one map state over a grid (schemas/options.md).
 struct MapMetrics {
   VoxelCounts counts;              // grid voxels by state
   double coverage_observable = 0;  // known / all over the observable voxels

@@ -13,7 +13,7 @@
 
 namespace semexp::planner {
 
-// Options of the receding-horizon RRT (DESIGN §5, after Bircher et al.; defaults = the
+// Options of the receding-horizon RRT (schemas/utilities.md, after Bircher et al.; defaults = the
 // authors' configuration).
 struct PlannerOptions {
   int min_nodes = 15;            // N_max: grow at least this many nodes ...

@@ -11,7 +11,7 @@
 
 namespace semexp::planner {
 
-// The utilities of DESIGN §5 (formulas in schemas/utilities.md). The order is the column order
+// The utilities (formulas in schemas/utilities.md). The order is the column order
 // of AllGains().
 enum class Utility {
   kVolumetric,

@@ -14,7 +14,7 @@
 
 namespace semexp::planner {
 
-// A candidate viewpoint (DESIGN §5): position in the world frame W (z up) and heading `yaw`
+// A candidate viewpoint (schemas/utilities.md): position in the world frame W (z up) and heading `yaw`
 // (radians about world z); pitch and roll are 0, so the camera looks along (cos yaw, sin yaw, 0).
 struct View {
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();

@@ -1,6 +1,6 @@
 #pragma once
 
-// Line plots through gnuplot (DESIGN §7): every figure is written as NAME.png, NAME.svg and
+// Line plots through gnuplot (docs/architecture.md): every figure is written as NAME.png, NAME.svg and
 // NAME.pdf with its data (NAME.dat) and the gnuplot script (NAME.gp) beside it, so a user can
 // restyle it and rerun `gnuplot NAME.gp`. Outputs are byte-identical for identical inputs.
 

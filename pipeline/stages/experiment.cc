@@ -17,7 +17,7 @@ using namespace semexp::app;
 
 namespace {
 
-// Stages an experiment may run per run, in the only order that makes sense (DESIGN §1).
+// Stages an experiment may run per run, in the only order that makes sense (docs/architecture.md).
 const std::vector<std::string>& KnownStages() {
   static const std::vector<std::string> kStages = {"explore", "simulate", "segment", "annotate",
                                                    "fuse",    "replay",   "metrics", "render"};

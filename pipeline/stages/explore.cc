@@ -37,7 +37,7 @@ using namespace semexp::planner;  // the algorithms this stage runs
 
 namespace {
 
-// Every occupied voxel labelled with at least `threshold` confidence (DESIGN §5 termination).
+// Every occupied voxel labelled with at least `threshold` confidence (the planner's termination, schemas/utilities.md).
 bool AllLabelled(const map::SemanticOcTree& tree, double threshold) {
   size_t occupied = 0;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {

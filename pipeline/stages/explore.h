@@ -18,7 +18,7 @@ struct StageContext;
 
 namespace semexp::stages {
 
-// Options of semexp-explore (defaults = the paper's experiment, DESIGN §5–§6).
+// Options of semexp-explore (defaults = the paper's experiment; schemas/options.md).
 struct ExploreOptions {
   std::string world;                   // world JSON
   std::string utility = "volumetric";  // one of the seven, or svoi_person

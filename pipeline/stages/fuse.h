@@ -17,7 +17,7 @@ struct StageContext;
 
 namespace semexp::stages {
 
-// Options of semexp-fuse (defaults = the paper, DESIGN §5).
+// Options of semexp-fuse (defaults = the paper; schemas/options.md).
 struct FuseOptions {
   std::string fusion = "max";    // max | bayes
   map::IntegratorOptions integrator;  // occupancy, ranges, fusion parameters

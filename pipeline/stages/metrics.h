@@ -10,7 +10,7 @@ struct StageContext;
 
 namespace semexp::stages {
 
-// Options of semexp-metrics (defaults = DESIGN §5).
+// Options of semexp-metrics (defaults: schemas/options.md).
 struct MetricsOptions {
   std::string world;      // ground-truth world; empty = RUN/world.json (none: no ground truth)
   metrics::Thresholds thresholds;  // confidence, visits and detection thresholds

@@ -12,7 +12,7 @@ struct StageContext;
 
 namespace semexp::stages {
 
-// Options of semexp-simulate (defaults: the paper's camera, DESIGN §6).
+// Options of semexp-simulate (defaults: the paper's camera; schemas/options.md).
 struct SimulateOptions {
   std::string world;          // world JSON (data/worlds/*.json)
   std::string trajectory;     // TUM trajectory: timestamp tx ty tz qx qy qz qw (T_W_C, optical)

@@ -28,7 +28,7 @@ struct Aabb {
   }
 };
 
-// One primitive of an object (DESIGN §4). Geometry is given in the part frame P, centred on the
+// One primitive of an object (schemas/flight.md). Geometry is given in the part frame P, centred on the
 // part's position; T_W_P places it.
 struct Part {
   Shape shape = Shape::kBox;

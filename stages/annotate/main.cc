@@ -1,5 +1,5 @@
 // semexp-annotate: annotated world-frame point clouds from depth, poses and segmentation
-// (DESIGN §3, schemas/cloud.md).
+// (schemas/cloud.md).
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/annotate.h"
 

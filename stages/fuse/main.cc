@@ -1,4 +1,4 @@
-// semexp-fuse: annotated clouds → the semantic OctoMap, snapshots and voxel history (DESIGN §3).
+// semexp-fuse: annotated clouds → the semantic OctoMap, snapshots and voxel history (docs/architecture.md).
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/fuse.h"
 

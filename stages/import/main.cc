@@ -1,4 +1,4 @@
-// semexp-import: turn a recorded RGB-D dataset into a flight (DESIGN §3, schemas/import.md).
+// semexp-import: turn a recorded RGB-D dataset into a flight (schemas/import.md).
 #include "pipeline/app/stage.h"
 #include "pipeline/import/rosbag2/rosbag2_import.h"
 #include "pipeline/import/threedmatch.h"

@@ -1,4 +1,4 @@
-// semexp-metrics: per-iteration coverage, voxel, object and accuracy metrics (DESIGN §5).
+// semexp-metrics: per-iteration coverage, voxel, object and accuracy metrics (schemas/options.md).
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/metrics.h"
 

@@ -1,4 +1,4 @@
-// semexp-render: map snapshots as figures (DESIGN §3).
+// semexp-render: map snapshots as figures (docs/architecture.md).
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/render.h"
 

@@ -1,4 +1,4 @@
-// semexp-report: Table 4, comparison plots and index.html over many runs (DESIGN §3).
+// semexp-report: Table 4, comparison plots and index.html over many runs (docs/architecture.md).
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/report.h"
 

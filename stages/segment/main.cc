@@ -1,4 +1,4 @@
-// semexp-segment: per-frame labels, confidences and top-k classes for a flight (DESIGN §3).
+// semexp-segment: per-frame labels, confidences and top-k classes for a flight (docs/architecture.md).
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/segment.h"
 

@@ -1,4 +1,4 @@
-// semexp <stage> ARGS... runs semexp-<stage> ARGS... from the same directory (DESIGN §3).
+// semexp <stage> ARGS... runs semexp-<stage> ARGS... from the same directory (docs/architecture.md).
 #include <unistd.h>
 
 #include <cerrno>

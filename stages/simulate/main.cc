@@ -1,4 +1,4 @@
-// semexp-simulate: render a flight through a world along given poses (DESIGN §3).
+// semexp-simulate: render a flight through a world along given poses (docs/architecture.md).
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/simulate.h"
 

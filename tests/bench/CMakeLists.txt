@@ -1,4 +1,4 @@
-# Issue 8's benchmarks: built and run by `make bench` only (EXCLUDE_FROM_ALL, no ctest entry), so
+# The benchmarks (docs/performance.md): built and run by `make bench` only (EXCLUDE_FROM_ALL, no ctest entry), so
 # the default build and `make test` never pay for them and carry no timing assertions.
 add_executable(semexp_bench EXCLUDE_FROM_ALL bench.cc)
 target_link_libraries(semexp_bench PRIVATE semexp_stage_explore semexp_stage_fuse semexp_app semexp_map semexp_db

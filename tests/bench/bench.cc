@@ -1,4 +1,4 @@
-// semexp_bench: issue 8's measurements on one explored paper-house run, side by side with stock
+// semexp_bench: the measurements of docs/performance.md on one explored paper-house run, side by side with stock
 // OctoMap and the exhaustive gain evaluator. Writes bench.json and bench.md. A plain harness
 // (std::chrono, medians) rather than Google Benchmark: the inputs are whole runs, not loops.
 #include <malloc.h>
@@ -746,7 +746,7 @@ int Main(int argc, char** argv) {
   int gain_every = 1;
   int scaling_n = 12;
   std::string description = "paper-house svoi exploration";
-  CLI::App cli("semexp_bench: issue 8's measurements");
+  CLI::App cli("semexp_bench: the benchmarks of docs/performance.md");
   cli.add_option("--run", run, "explored, segmented and annotated run");
   cli.add_option("--out", out, "directory for bench.json and bench.md");
   cli.add_option("--paper-runs", paper_root, "make paper's runs root");

@@ -79,7 +79,7 @@ struct Step {
   bool flip;
 };
 
-// Max fusion by hand (DESIGN §5): same class → mean; different → the more confident one × 0.9.
+// Max fusion by hand (schemas/utilities.md): same class → mean; different → the more confident one × 0.9.
 std::vector<Step> ExpectedA() {
   const float f1 = 0.8F;                  // unlabelled: take the observation
   const float f2 = 0.5F * (f1 + 0.6F);    // chair again: mean

@@ -1,6 +1,6 @@
-// Bad input across every stage (issue 9, item 1): a small explored run is carried through every
+// Bad input across every stage: a small explored run is carried through every
 // stage once; each case copies it, corrupts one input, runs one stage and asserts the contract of
-// DESIGN §3: exit 1 (bad data) or 2 (bad usage), one line on stderr naming the file and the
+// The error contract (docs/architecture.md): exit 1 (bad data) or 2 (bad usage), one line on stderr naming the file and the
 // field or frame, no file of the run changed or added, run.db's data tables unchanged and the
 // stage run recorded 'failed'. Last, a stage that hits a file-size limit (disk full) mid-write.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Crash safety (issue 9, item 2): semexp-fuse and semexp-explore killed with SIGKILL midway leave
+// Crash safety: semexp-fuse and semexp-explore killed with SIGKILL midway leave
 // the previous outputs (files and run.db data) as they were and their stage run 'interrupted';
 // the rerun completes with a clean run's hashes. Stages on different runs in parallel, and
 // several processes writing one run.db at once, neither fail nor corrupt it.

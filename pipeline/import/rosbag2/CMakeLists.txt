@@ -1,4 +1,4 @@
-# ROS 2 bags without ROS (issue 7): rosbag2 metadata.yaml, .db3 (SQLite) and .mcap storage, CDR
+# ROS 2 bags without ROS: rosbag2 metadata.yaml, .db3 (SQLite) and .mcap storage, CDR
 # messages, TF chains, and the import into a flight (schemas/import_rosbag2.md).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SEMEXP_LZ4 REQUIRED IMPORTED_TARGET liblz4)
