@@ -3,6 +3,7 @@
 #include <string>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
 
 namespace semexp::stages {
 namespace {
