@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/fs.h"
 #include "pipeline/map/integrator.h"
 #include "pipeline/map/map_change.h"
 #include "pipeline/io/map_io.h"
