@@ -1,54 +1,100 @@
 #include "pipeline/app/recorded.h"
 
+#include <set>
+#include <vector>
+
 #include "pipeline/core/error.h"
 
 namespace semexp::app {
 
-std::optional<nlohmann::json> RecordedOptionsJson(db::Database& database,
-                                                  const std::string& stage) {
+std::string OptionsField(const RecordedOptions& recorded) {
+  return "stage_runs " + std::to_string(recorded.stage_run_id) + " options_json";
+}
+
+std::optional<RecordedOptions> RecordedOptionsJson(db::Database& database,
+                                                   const std::string& stage) {
   auto q = database.Prepare(
-      "SELECT options_json FROM stage_runs WHERE stage = ? AND status = 'ok' "
+      "SELECT id, options_json FROM stage_runs WHERE stage = ? AND status = 'ok' "
       "ORDER BY id DESC LIMIT 1");
   q.BindAll(stage);
   if (!q.Step()) return std::nullopt;
+  RecordedOptions recorded;
+  recorded.stage_run_id = q.Int64(0);
+  const std::string text = q.Text(1);
   try {
-    return nlohmann::json::parse(q.Text(0));
+    recorded.options = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
-    throw Error(database.path().string(), "stage_runs.options_json",
+    throw Error(database.path().string(), OptionsField(recorded),
                 "recorded " + stage + " options are not JSON: " + e.what());
+  }
+  return recorded;
+}
+
+namespace {
+
+// Options every stage has (Stage's own, not the stage's): recorded, never re-parsed.
+const std::set<std::string> kCommon = {"run", "config", "quiet", "progress", "help", "version"};
+
+// The long names of the options `cli` declares, less the common ones.
+std::set<std::string> Declared(const CLI::App& cli) {
+  std::set<std::string> names;
+  for (const CLI::Option* opt : cli.get_options()) {
+    if (opt->get_lnames().empty()) continue;
+    const std::string& name = opt->get_lnames().front();
+    if (kCommon.count(name) == 0) names.insert(name);
+  }
+  return names;
+}
+
+// Checks that `recorded` has exactly the keys `declared` (and perhaps common ones).
+void CheckKeys(const nlohmann::json& recorded, const std::set<std::string>& declared,
+               const std::string& db_file, const std::string& field, const std::string& stage) {
+  if (!recorded.is_object()) {
+    throw Error(db_file, field, "recorded " + stage + " options are not a JSON object");
+  }
+  for (const std::string& name : declared) {
+    if (!recorded.contains(name)) throw Error(db_file, field, "missing option --" + name);
+  }
+  for (const auto& item : recorded.items()) {
+    if (kCommon.count(item.key()) == 0 && declared.count(item.key()) == 0) {
+      throw Error(db_file, field, "unknown option --" + item.key() + " (renamed?)");
+    }
   }
 }
 
-void ParseRecordedOptions(const nlohmann::json& recorded, CLI::App& cli,
-                          const std::set<std::string>& skip, const std::filesystem::path& db_path,
-                          const std::string& stage, const std::vector<std::string>& extra) {
-  static const std::set<std::string> kCommon = {"run", "config", "quiet", "progress"};
+}  // namespace
+
+void ParseRecordedOptions(const RecordedOptions& recorded, CLI::App& cli,
+                          const std::filesystem::path& db_path, const std::string& stage,
+                          const std::map<std::string, std::string>& replace) {
+  const std::string db_file = db_path.string();
+  const std::string field = OptionsField(recorded);
+  const std::set<std::string> declared = Declared(cli);
+  CheckKeys(recorded.options, declared, db_file, field, stage);
   std::vector<std::string> args = {"semexp-" + stage};
   try {
-    for (const auto& [key, value] : recorded.items()) {
-      if (kCommon.count(key) != 0 || skip.count(key) != 0) continue;
-      if (value.is_array()) {
+    for (const auto& [key, value] : recorded.options.items()) {
+      if (declared.count(key) == 0) continue;  // a common option
+      if (const auto it = replace.find(key); it != replace.end()) {
+        args.insert(args.end(), {"--" + key, it->second});
+      } else if (value.is_array()) {
         if (value.empty()) continue;
         args.push_back("--" + key);
         for (const auto& v : value) args.push_back(v.get<std::string>());
       } else if (!value.get<std::string>().empty()) {
-        args.push_back("--" + key);
-        args.push_back(value.get<std::string>());
+        args.insert(args.end(), {"--" + key, value.get<std::string>()});
       }
     }
   } catch (const nlohmann::json::exception& e) {
-    throw Error(db_path.string(), "stage_runs.options_json",
-                "recorded " + stage + " options: expected strings: " + e.what());
+    throw Error(db_file, field, "recorded " + stage + " options: expected strings: " + e.what());
   }
-  args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   argv.reserve(args.size());
   for (auto& a : args) argv.push_back(a.data());
   try {
     cli.parse(static_cast<int>(argv.size()), argv.data());
   } catch (const CLI::ParseError& e) {
-    throw Error(db_path.string(), "stage_runs.options_json",
-                "recorded " + stage + " options do not parse: " + e.what());
+    throw Error(db_file, field, "recorded " + stage + " options do not parse: " + e.what());
   }
 }
 

@@ -19,21 +19,11 @@ constexpr uint8_t kSurfaceBeyond = 2;  // a surface beyond the carve range, its 
 
 }  // namespace
 
-void ApplyFusionAndCompat(const std::string& fusion, const std::string& compat,
-                          IntegratorOptions& options) {
-  if (fusion == "max") {
-    options.fusion = Fusion::kMax;
-  } else if (fusion == "bayes") {
-    options.fusion = Fusion::kBayes;
-  } else {
-    throw UsageError("--fusion", "expected max or bayes, got '" + fusion + "'");
-  }
-  if (compat == "seed-code") {
+void ApplyCompat(Compat compat, IntegratorOptions& options) {
+  if (compat == Compat::kSeedCode) {
     // The authors' octomap generator: free space carved to 3 m, points beyond range dropped.
     options.carve_range = std::min(3.0, options.max_range);
     options.carve_far_points = false;
-  } else if (compat != "none") {
-    throw UsageError("--compat", "expected none or seed-code, got '" + compat + "'");
   }
 }
 

@@ -16,6 +16,9 @@ namespace semexp::map {
 
 enum class Fusion { kMax, kBayes };
 
+// kSeedCode: the authors' map quirks (free space carved to 3 m, points beyond range ignored).
+enum class Compat { kNone, kSeedCode };
+
 // Occupancy and integration parameters (defaults = the paper; schemas/options.md).
 struct IntegratorOptions {
   double resolution = 0.15;  // voxel edge (m)
@@ -37,11 +40,9 @@ struct IntegratorOptions {
   void Check() const;  // throws UsageError naming the option
 };
 
-// Applies the --fusion (max | bayes) and --compat (none | seed-code) values that semexp-fuse and
-// semexp-explore share: seed-code is the authors' map (free space carved to 3 m, points beyond
-// range ignored). Throws UsageError naming the option.
-void ApplyFusionAndCompat(const std::string& fusion, const std::string& compat,
-                          IntegratorOptions& options);
+// Applies `compat` to `options`: kSeedCode is the authors' map (free space carved to 3 m, at most
+// max_range; points beyond range ignored); kNone leaves them as they are.
+void ApplyCompat(Compat compat, IntegratorOptions& options);
 
 // One semantic update of one voxel in one frame (the voxel_updates row).
 struct VoxelUpdate {

@@ -47,23 +47,14 @@ void ReadStages(db::Database& db, RunData& run) {
             [&](const StageRow& a, const StageRow& b) { return rank(a.stage) < rank(b.stage); });
 }
 
-void ReadConfiguration(RunData& run) {
-  for (const StageRow& s : run.stages) {
-    const nlohmann::json options = nlohmann::json::parse(s.options_json);
-    if (s.stage == "explore") {
-      run.utility = JsonString(options, "utility");
-      run.compat = JsonString(options, "compat");
-      run.configuration = JsonString(options, "name");
-      const std::string seed = JsonString(options, "seed");
-      run.seed = seed.empty() ? 0 : std::stoll(seed);
-      if (const auto it = options.find("interest"); it != options.end() && it->is_array()) {
-        for (const auto& c : *it) run.interest.push_back(c.get<std::string>());
-      }
-      if (run.interest.empty() && run.utility == "svoi_person") run.interest = {"person"};
-    } else if (s.stage == "fuse") {
-      run.fusion = JsonString(options, "fusion");
-    }
-  }
+void ApplyConfiguration(RunConfiguration c, RunData& run) {
+  run.utility = std::move(c.utility);
+  run.compat = std::move(c.compat);
+  run.configuration = std::move(c.name);
+  run.seed = c.seed;
+  run.interest = std::move(c.interest);
+  run.fusion = std::move(c.fusion);
+  if (run.interest.empty() && run.utility == "svoi_person") run.interest = {"person"};
   if (run.configuration.empty()) run.configuration = run.utility;
   if (run.configuration.empty()) run.configuration = run.dir.filename().string();
 }
@@ -208,7 +199,7 @@ std::string RunData::Slug() const {
   return slug;
 }
 
-RunData LoadRunData(const fs::path& run_dir) {
+RunData LoadRunData(const fs::path& run_dir, const ConfigurationReader& read_configuration) {
   RunData run;
   run.dir = run_dir;
   const fs::path db_path = run_dir / "run.db";
@@ -216,11 +207,7 @@ RunData LoadRunData(const fs::path& run_dir) {
           "not found (not a run directory: run semexp-explore, -simulate or -import first)");
   db::Database db = db::Database::Open(db_path);
   ReadStages(db, run);
-  try {
-    ReadConfiguration(run);
-  } catch (const std::exception& e) {
-    throw Error(db_path.string(), "stage_runs.options_json", e.what());
-  }
+  ApplyConfiguration(read_configuration(db, run_dir), run);
   ReadMetrics(db, db_path.string(), run);
   ReadFingerprints(db, run);
   const fs::path figures = run_dir / "figures";

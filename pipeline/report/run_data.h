@@ -4,9 +4,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
+
+namespace semexp::db {
+class Database;
+}
 
 namespace semexp::report {
 
@@ -98,8 +103,24 @@ struct Group {
 // Groups runs by Label(), in the order configurations first appear in `runs`.
 std::vector<Group> GroupRuns(const std::vector<RunData>& runs);
 
+// What a run's explore and fuse ran with, as far as the report groups and names runs.
+struct RunConfiguration {
+  std::string utility;  // explore --utility ("" for simulated/imported flights)
+  std::string name;     // explore --name
+  std::vector<std::string> interest;  // explore --interest
+  int64_t seed = 0;                   // explore --seed
+  std::string compat = "none";        // explore --compat
+  std::string fusion;                 // fuse --fusion ("" when never fused)
+};
+
+// Reads a run's configuration from its run.db: the report stage's body supplies it, as the stages'
+// options are the stages' to parse. Throws Error naming run.db for a record that does not parse.
+using ConfigurationReader =
+    std::function<RunConfiguration(db::Database& db, const std::filesystem::path& run_dir)>;
+
 // Reads a run. Throws Error naming RUN/run.db and the stage to run first when the run has no
 // metrics (the report's minimum) or is not a run directory at all.
-RunData LoadRunData(const std::filesystem::path& run_dir);
+RunData LoadRunData(const std::filesystem::path& run_dir,
+                    const ConfigurationReader& read_configuration);
 
 }  // namespace semexp::report

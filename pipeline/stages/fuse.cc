@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 
+#include "pipeline/app/cli.h"
 #include "pipeline/app/recorded.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/cloud/cloud.h"
@@ -17,6 +18,7 @@
 #include "pipeline/io/pcd.h"
 #include "pipeline/io/map_io.h"
 #include "pipeline/io/map_log.h"
+#include "pipeline/stages/map_choices.h"
 
 namespace semexp::stages {
 
@@ -51,8 +53,7 @@ void InsertUpdates(db::Database& database, int64_t stage_run_id, const io::Fligh
 
 void AddFuseOptions(CLI::App& cli, FuseOptions& opts) {
   IntegratorOptions& o = opts.integrator;
-  cli.add_option("--fusion", opts.fusion, "Semantic fusion: max | bayes")
-      ->check(CLI::IsMember({"max", "bayes"}));
+  app::AddChoice(cli, "--fusion", o.fusion, kFusionNames, "Semantic fusion: max | bayes");
   cli.add_option("--resolution", o.resolution, "Voxel edge in metres");
   cli.add_option("--prob-hit", o.prob_hit, "Occupancy update of a surface voxel");
   cli.add_option("--prob-miss", o.prob_miss, "Occupancy update of a voxel a ray passes");
@@ -73,25 +74,29 @@ void AddFuseOptions(CLI::App& cli, FuseOptions& opts) {
   cli.add_option("--keep-clouds", opts.keep_clouds,
                  "Keep RUN/clouds after a successful fuse (true|false; false removes them: "
                  "later stages read map/changes.log)");
-  cli.add_option("--compat", opts.compat,
-                 "none | seed-code (the authors' map: carve 3 m, far points ignored)")
-      ->check(CLI::IsMember({"none", "seed-code"}));
+  app::AddChoice(cli, "--compat", opts.compat, kCompatNames,
+                 "none | seed-code (the authors' map: carve 3 m, far points ignored)");
 }
 
 FuseOptions RecordedFuseOptions(db::Database& database, const fs::path& run_dir) {
-  const std::optional<nlohmann::json> recorded = app::RecordedOptionsJson(database, "fuse");
+  const std::optional<app::RecordedOptions> recorded = app::RecordedOptionsJson(database, "fuse");
   Require(recorded.has_value(), (run_dir / "run.db").string(), "stage_runs",
           "no successful semexp-fuse run recorded (run semexp-fuse first)");
   FuseOptions options;
   CLI::App cli;
   AddFuseOptions(cli, options);
-  app::ParseRecordedOptions(*recorded, cli, {}, run_dir / "run.db", "fuse");
-  options.Check();
+  app::ParseRecordedOptions(*recorded, cli, run_dir / "run.db", "fuse");
+  try {
+    options.Check();
+  } catch (const UsageError& e) {
+    throw Error((run_dir / "run.db").string(), app::OptionsField(*recorded),
+                "recorded " + e.field() + ": " + e.message());
+  }
   return options;
 }
 
 void FuseOptions::Check() {
-  ApplyFusionAndCompat(fusion, compat, integrator);
+  ApplyCompat(compat, integrator);
   if (snapshot_every < 1) throw UsageError("--snapshot-every", "expected >= 1");
   integrator.Check();
 }

@@ -19,24 +19,23 @@ namespace semexp::stages {
 
 // Options of semexp-fuse (defaults = the paper; schemas/options.md).
 struct FuseOptions {
-  std::string fusion = "max";    // max | bayes
-  map::IntegratorOptions integrator;  // occupancy, ranges, fusion parameters
+  map::IntegratorOptions integrator;  // occupancy, ranges, fusion (max | bayes) and its parameters
   int snapshot_every = 10;  // write map/snapshots/iter_NNNN.ot every N iterations (and the last)
   bool history = true;      // record every semantic voxel update in run.db voxel_updates
   bool keep_clouds = true;  // false: remove RUN/clouds once the map and its log are published
-  std::string compat =
-      "none";  // none | seed-code: the authors' map quirks (carve 3 m, far points ignored)
+  map::Compat compat = map::Compat::kNone;  // seed-code: carve 3 m, far points ignored
 
-  // Applies `fusion` and `compat` to `integrator`; throws UsageError naming the option.
+  // Applies `compat` to `integrator`; throws UsageError naming the option.
   void Check();
 };
 
-// Adds every fuse option to `cli` (shared by semexp-fuse and semexp-metrics, which re-fuses with
-// the options the run's fuse recorded).
+// Adds every fuse option to `cli`: the one mapping between FuseOptions and the command line, the
+// --config YAML and the options JSON a run records.
 void AddFuseOptions(CLI::App& cli, FuseOptions& options);
 
-// The options of the run's last successful semexp-fuse, checked; throws Error naming run.db and
-// what to run first when there is none.
+// The options of the run's last successful semexp-fuse, parsed strictly (every option recorded,
+// nothing unknown) and checked; throws Error naming run.db (and the stage run) when there is none
+// or the record does not match the options.
 FuseOptions RecordedFuseOptions(db::Database& database, const std::filesystem::path& run_dir);
 
 // Fuses RUN/clouds (frame order of RUN/flight) into RUN/map/{map.ot, map.bt, map_color.ot,

@@ -1,13 +1,12 @@
 #include "pipeline/stages/replay.h"
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cmath>
 #include <vector>
 
-#include "pipeline/app/recorded.h"
+#include "pipeline/app/cli.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/labels.h"
@@ -17,7 +16,7 @@
 #include "pipeline/io/flight.h"
 #include "pipeline/io/map_log.h"
 #include "pipeline/stages/run_map_states.h"
-#include "pipeline/stages/explore.h"
+#include "pipeline/stages/explore_options.h"
 #include "pipeline/planner/gains.h"
 #include "pipeline/planner/visibility.h"
 #include "pipeline/world/world.h"
@@ -28,20 +27,16 @@ using namespace semexp::planner;  // the algorithms this stage runs
 
 namespace {
 
-// The options the run's last successful explore recorded, parsed by explore's own CLI; the
-// world is the run's copy (RUN/world.json), so the run directory is all replay needs.
-ExploreOptions RecordedOptions(db::Database& database, const fs::path& run_dir) {
-  const std::optional<nlohmann::json> recorded = app::RecordedOptionsJson(database, "explore");
-  Require(recorded.has_value(), (run_dir / "run.db").string(), "stage_runs",
-          "no successful semexp-explore run recorded (replay needs an explored run)");
-  ExploreOptions options;
-  CLI::App cli;
-  AddExploreOptions(cli, options);
-  app::ParseRecordedOptions(*recorded, cli, {"world"}, run_dir / "run.db", "explore",
-                            {"--world", (run_dir / "world.json").string()});
-  options.Check();
-  return options;
+const std::vector<std::pair<std::string, ReplayMode>> kModeNames = {
+    {"verify", ReplayMode::kVerify}, {"counterfactual", ReplayMode::kCounterfactual}};
+
+}  // namespace
+
+void AddReplayOptions(CLI::App& cli, ReplayOptions& options) {
+  app::AddChoice(cli, "--mode", options.mode, kModeNames, "verify | counterfactual");
 }
+
+namespace {
 
 struct RecordedIteration {
   int iteration = 0;
@@ -155,12 +150,6 @@ void WriteScores(db::Database& database, int64_t run_id, const std::vector<Score
 
 }  // namespace
 
-void ReplayOptions::Check() const {
-  if (mode != "verify" && mode != "counterfactual") {
-    throw UsageError("--mode", "expected verify or counterfactual, got '" + mode + "'");
-  }
-}
-
 namespace {
 
 // The loop's map is the fuse's only when both integrated with the same occupancy and fusion
@@ -208,7 +197,7 @@ std::vector<View> VerifyDecision(const RecordedIteration& r, const View& current
 }  // namespace
 
 void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
-  ExploreOptions explore = RecordedOptions(*ctx.db, ctx.run_dir);
+  ExploreOptions explore = RecordedExploreOptions(*ctx.db, ctx.run_dir);
   const world::World world = world::LoadWorld(ctx.run_dir / "world.json");
   const LabelSet labels = LabelSet::LoadNamed(world.label_set);
   explore.utility_params.interest_labels =
@@ -218,7 +207,7 @@ void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
   const std::vector<RecordedIteration> recorded = RecordedIterations(*ctx.db);
   Require(!recorded.empty(), (ctx.run_dir / "run.db").string(), "iterations",
           "no planner iterations recorded");
-  const bool verify = options.mode == "verify";
+  const bool verify = options.mode == ReplayMode::kVerify;
 
   // The maps the loop planned on, from the fuse's map-state log.
   RunMapStates states(ctx.run_dir, flight);
@@ -250,7 +239,8 @@ void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
   progress.Done();
   ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "map" / "changes.log");
   if (!verify) WriteScores(*ctx.db, ctx.run->id(), scores);
-  ctx.Log(options.mode + ": " + std::to_string(recorded.size()) + " iterations " +
+  ctx.Log(app::ChoiceName(kModeNames, options.mode) + ": " + std::to_string(recorded.size()) +
+          " iterations " +
           (verify ? "reproduced" : "scored with all utilities"));
 }
 

@@ -1,18 +1,29 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
+namespace CLI {
+class App;
+}
 namespace semexp::app {
 struct StageContext;
 }
 
 namespace semexp::stages {
 
+// verify: every recorded decision must be reproduced; counterfactual: every recorded candidate is
+// scored with all seven utilities.
+enum class ReplayMode { kVerify, kCounterfactual };
+
 // Options of semexp-replay.
 struct ReplayOptions {
-  std::string mode = "verify";  // verify | counterfactual
-  void Check() const;           // throws UsageError naming the option
+  ReplayMode mode = ReplayMode::kVerify;
 };
+
+// Adds every replay option to `cli` (--mode verify | counterfactual).
+void AddReplayOptions(CLI::App& cli, ReplayOptions& options);
 
 // Re-fuses an explored run's clouds iteration by iteration and re-runs the planner with the
 // options and seed the run recorded. verify: every recorded decision must be reproduced (Error

@@ -4,6 +4,8 @@
 #include <map>
 #include <set>
 
+#include "pipeline/app/cli.h"
+#include "pipeline/app/recorded.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
@@ -12,12 +14,32 @@
 #include "pipeline/report/figures.h"
 #include "pipeline/report/html.h"
 #include "pipeline/report/table4.h"
+#include "pipeline/stages/explore_options.h"
+#include "pipeline/stages/fuse.h"
+#include "pipeline/stages/map_choices.h"
 
 namespace semexp::stages {
 
 using namespace semexp::report;
 
 namespace {
+
+// The configuration a run's explore and fuse recorded, through their own option sets.
+RunConfiguration RecordedConfiguration(db::Database& db, const fs::path& run_dir) {
+  RunConfiguration c;
+  if (app::RecordedOptionsJson(db, "explore")) {
+    const ExploreOptions explore = RecordedExploreOptions(db, run_dir);
+    c.utility = explore.utility;
+    c.name = explore.name;
+    c.interest = explore.interest;
+    c.seed = static_cast<int64_t>(explore.seed);
+    c.compat = app::ChoiceName(kCompatNames, explore.compat);
+  }
+  if (app::RecordedOptionsJson(db, "fuse")) {
+    c.fusion = app::ChoiceName(kFusionNames, RecordedFuseOptions(db, run_dir).integrator.fusion);
+  }
+  return c;
+}
 
 const Group* Find(const std::vector<Group>& groups, const std::string& name) {
   for (const Group& g : groups) {
@@ -141,7 +163,7 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
   std::vector<RunData> runs;
   Progress progress("report (reading runs)", options.runs.size(), ctx.progress);
   for (const std::string& dir : options.runs) {
-    runs.push_back(LoadRunData(dir));
+    runs.push_back(LoadRunData(dir, RecordedConfiguration));
     progress.Tick();
   }
   progress.Done();

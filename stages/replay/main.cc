@@ -7,10 +7,8 @@ int main(int argc, char** argv) {
   semexp::app::Stage stage("replay",
                            "Re-run an explored run's planner on its re-fused map states: verify "
                            "every decision, or score every candidate with all seven utilities.");
-  stage.cli()
-      .add_option("--mode", opts.mode, "verify | counterfactual")
-      ->check(CLI::IsMember({"verify", "counterfactual"}));
+  semexp::stages::AddReplayOptions(stage.cli(), opts);
   return stage.Main(
-      argc, argv, [&] { opts.Check(); },
+      argc, argv, [] {},
       [&](semexp::app::StageContext& ctx) { semexp::stages::RunReplay(opts, ctx); });
 }

@@ -23,7 +23,6 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/app/recorded.h"
 #include "pipeline/cloud/cloud.h"
 #include "pipeline/io/pcd.h"
 #include "pipeline/core/labels.h"
@@ -34,7 +33,7 @@
 #include "pipeline/map/map_change.h"
 #include "pipeline/map/ray.h"
 #include "pipeline/planner/exhaustive.h"
-#include "pipeline/stages/explore.h"
+#include "pipeline/stages/explore_options.h"
 #include "pipeline/planner/utility.h"
 #include "pipeline/planner/visibility.h"
 #include "pipeline/world/world.h"
@@ -172,19 +171,6 @@ struct Inputs {
   io::Flight flight;
   std::vector<cloud::AnnotatedCloud> clouds;  // all frames, in flight order
 };
-
-// The options the run's explore recorded, as replay re-creates them.
-stages::ExploreOptions RecordedExplore(db::Database& database, const fs::path& run) {
-  const std::optional<json> recorded = app::RecordedOptionsJson(database, "explore");
-  if (!recorded) throw std::runtime_error(run.string() + ": no successful explore recorded");
-  stages::ExploreOptions options;
-  CLI::App cli;
-  stages::AddExploreOptions(cli, options);
-  app::ParseRecordedOptions(*recorded, cli, {"world"}, run / "run.db", "explore",
-                            {"--world", (run / "world.json").string()});
-  options.Check();
-  return options;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Fusion: Integrator vs OcTree::insertPointCloud, frame by frame, clouds already in memory.
@@ -771,7 +757,7 @@ int Main(int argc, char** argv) {
   Inputs in;
   in.run = run;
   db::Database database = db::Database::Open(run / "run.db");
-  in.explore = RecordedExplore(database, run);
+  in.explore = stages::RecordedExploreOptions(database, run);
   in.world = world::LoadWorld(run / "world.json");
   in.flight = io::ReadFlight(run / "flight");
   for (const auto& frame : in.flight.frames) {

@@ -74,7 +74,7 @@ TEST_P(LogAgainstRefusion, EveryIterationLeafForLeaf) {
             0);
   const io::Flight flight = io::ReadFlight(run / "flight");
   map::IntegratorOptions options;  // semexp-fuse's defaults
-  map::ApplyFusionAndCompat(fusion, "none", options);
+  options.fusion = fusion == "bayes" ? map::Fusion::kBayes : map::Fusion::kMax;
   options.num_classes = static_cast<int>(LabelSet::LoadNamed(flight.label_set).size());
   map::SemanticOcTree refused(options.resolution);
   map::Integrator integrator(refused, options);

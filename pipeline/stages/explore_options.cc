@@ -1,0 +1,114 @@
+#include "pipeline/stages/explore_options.h"
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+
+#include "pipeline/app/cli.h"
+#include "pipeline/app/recorded.h"
+#include "pipeline/core/error.h"
+#include "pipeline/db/database.h"
+#include "pipeline/stages/map_choices.h"
+
+namespace semexp::stages {
+
+using namespace semexp::planner;  // the options' parsers
+
+void ExploreOptions::Check() {
+  if (world.empty()) throw UsageError("--world", "is required");
+  if (!ParseUtility(utility)) {
+    throw UsageError("--utility",
+                     "unknown utility '" + utility +
+                         "' (volumetric, pure_entropy, average_entropy, "
+                         "occlusion_aware, unobserved_voxels, svv, svoi, svoi_person)");
+  }
+  if (!ParseEvaluator(evaluator)) {
+    throw UsageError("--evaluator", "expected raycast or exhaustive, got '" + evaluator + "'");
+  }
+  if (iterations < 0) throw UsageError("--iterations", "expected >= 0");
+  if (spin_steps < 1) throw UsageError("--spin-steps", "expected >= 1");
+  if (width <= 0 || height <= 0) throw UsageError("--width", "expected a positive image size");
+  if (!(hfov_deg > 0 && hfov_deg < 180)) throw UsageError("--hfov", "expected 0 < hfov < 180");
+  if (!(clip_near > 0 && clip_far > clip_near && clip_far * 5000 <= 65535)) {
+    throw UsageError("--clip-far", "expected 0 < clip-near < clip-far <= 13.1");
+  }
+  if (!(frame_period > 0)) throw UsageError("--frame-period", "expected > 0");
+  if (threads < 1 || threads > 64) throw UsageError("--threads", "expected 1 to 64");
+  integrator.threads = threads;
+  map::ApplyCompat(compat, integrator);
+  utility_params.seed_code = compat == map::Compat::kSeedCode;  // the authors' utilities too
+  view.Check();
+  planner.Check();
+  utility_params.Check();
+  integrator.Check();
+}
+
+void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
+  cli.add_option("--world", o.world, "World JSON (data/worlds/*.json)")->required();
+  cli.add_option("--utility", o.utility,
+                 "volumetric | pure_entropy | average_entropy | occlusion_aware | "
+                 "unobserved_voxels | svv | svoi | svoi_person");
+  cli.add_option("--name", o.name,
+                 "Configuration name in reports (runs of one name are seeds of one row; "
+                 "default: the utility)");
+  cli.add_option("--interest", o.interest, "SVOI interest classes by name (default: all)")
+      ->delimiter(',');
+  cli.add_option("--iterations", o.iterations, "Planning iterations after the take-off turn");
+  cli.add_option("--seed", o.seed, "The run's seed (planner sampling)");
+  cli.add_option("--evaluator", o.evaluator, "Gain evaluator: raycast | exhaustive");
+  cli.add_option("--hfov-view", o.view.hfov_deg, "Planner view: horizontal FOV (degrees)");
+  cli.add_option("--vfov-view", o.view.vfov_deg, "Planner view: vertical FOV (degrees)");
+  cli.add_option("--gain-range", o.view.range, "Planner view: gain range (m)");
+  cli.add_option("--alpha", o.utility_params.alpha, "SVV/SVOI weight of unknown voxels");
+  cli.add_option("--beta", o.utility_params.beta, "SVV/SVOI weight of semantic voxels");
+  cli.add_option("--confidence-threshold", o.utility_params.confidence_threshold,
+                 "SVV low-confidence threshold; also the 'all labelled' termination");
+  cli.add_option("--visits-threshold", o.utility_params.visits_threshold,
+                 "SVOI counts interest voxels visited fewer times");
+  cli.add_option("--lambda", o.utility_params.lambda, "Branch gain discount exp(-lambda d)");
+  cli.add_option("--min-nodes", o.planner.min_nodes, "RRT: grow at least this many nodes (N_max)");
+  cli.add_option("--max-nodes", o.planner.max_nodes, "RRT: give up after this many (N_TOL)");
+  cli.add_option("--extension-range", o.planner.extension_range, "RRT: longest edge (m)");
+  cli.add_option("--collision-box", o.planner.collision_box, "RRT: box swept along edges (m)");
+  cli.add_option("--max-samples", o.planner.max_samples, "RRT: sampling attempts per plan");
+  app::AddChoice(cli, "--fusion", o.integrator.fusion, kFusionNames,
+                 "The loop's semantic fusion: max | bayes");
+  cli.add_option("--resolution", o.integrator.resolution, "Map voxel edge (m)");
+  cli.add_option("--max-range", o.integrator.max_range, "Sensor range for mapping (m)");
+  cli.add_option("--carve-range", o.integrator.carve_range, "Free space carved up to (m)");
+  app::AddChoice(cli, "--compat", o.compat, kCompatNames,
+                 "none | seed-code (the authors' utilities and map)");
+  cli.add_option("--spin-steps", o.spin_steps, "Take-off: views turning on the spot");
+  cli.add_option("--width", o.width, "Image width in pixels");
+  cli.add_option("--height", o.height, "Image height in pixels");
+  cli.add_option("--hfov", o.hfov_deg, "Camera horizontal FOV (degrees)");
+  cli.add_option("--clip-near", o.clip_near, "Nearest surface the sensor sees (m)");
+  cli.add_option("--clip-far", o.clip_far, "Farthest surface the sensor sees (m)");
+  cli.add_option("--segment-seed", o.segment_seed,
+                 "Synthetic segmentation seed (= semexp-segment --seed)");
+  cli.add_option("--noise-model", o.noise_model,
+                 "Synthetic segmentation noise model (default data/segmentation/synthetic.yaml)");
+  cli.add_option("--frame-period", o.frame_period, "Seconds between frames");
+  cli.add_option("--threads", o.threads,
+                 "Threads for fusion and gain evaluation (results identical for any count)");
+}
+
+ExploreOptions RecordedExploreOptions(db::Database& database, const std::filesystem::path& run_dir) {
+  const std::optional<app::RecordedOptions> recorded = app::RecordedOptionsJson(database, "explore");
+  Require(recorded.has_value(), (run_dir / "run.db").string(), "stage_runs",
+          "no successful semexp-explore run recorded (run semexp-explore first)");
+  ExploreOptions options;
+  CLI::App cli;
+  AddExploreOptions(cli, options);
+  app::ParseRecordedOptions(*recorded, cli, run_dir / "run.db", "explore",
+                            {{"world", (run_dir / "world.json").string()}});
+  try {
+    options.Check();
+  } catch (const UsageError& e) {
+    throw Error((run_dir / "run.db").string(), app::OptionsField(*recorded),
+                "recorded " + e.field() + ": " + e.message());
+  }
+  return options;
+}
+
+}  // namespace semexp::stages

@@ -1,0 +1,64 @@
+#pragma once
+
+// semexp-explore's options: the struct, its command line (which is also the recorded options
+// JSON's format) and the options an explored run recorded, for the stages that re-read them.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pipeline/map/integrator.h"
+#include "pipeline/planner/rrt.h"
+#include "pipeline/planner/utility.h"
+#include "pipeline/planner/view.h"
+#include "pipeline/planner/visibility.h"
+
+namespace semexp::db {
+class Database;
+}
+namespace CLI {
+class App;
+}
+
+namespace semexp::stages {
+
+// Options of semexp-explore (defaults = the paper's experiment; schemas/options.md).
+struct ExploreOptions {
+  std::string world;                   // world JSON
+  std::string utility = "volumetric";  // one of the seven, or svoi_person
+  std::string name;  // the run's configuration name in reports; empty = the utility's name
+  std::vector<std::string> interest;   // SVOI interest classes by name (empty = all)
+  int iterations = 120;                // planning iterations after the take-off turn
+  uint64_t seed = 1;                   // the run's one seed: planner samples (per iteration)
+  std::string evaluator = "raycast";   // gain evaluator: raycast | exhaustive
+  planner::ViewModel view;                      // frustum and gain range
+  planner::UtilityParams utility_params;        // α, β, thresholds, λ (interest set from `interest`)
+  planner::PlannerOptions planner;              // RRT sizes, edge length, collision box
+  map::IntegratorOptions integrator;  // the loop's map and fusion (= semexp-fuse defaults)
+  map::Compat compat = map::Compat::kNone;  // seed-code: the authors' utilities and map
+  int spin_steps = 12;                 // take-off: views turning on the spot (iteration 0)
+  // The sensor (= semexp-simulate defaults) and the segmentation (= semexp-segment defaults).
+  int width = 640;
+  int height = 480;
+  double hfov_deg = 60;
+  double clip_near = 0.3;
+  double clip_far = 8.0;
+  uint64_t segment_seed = 1;  // semexp-segment --seed that reproduces the loop
+  std::string noise_model;    // empty = data/segmentation/synthetic.yaml
+  double frame_period = 0.2;  // seconds between frames (5 Hz)
+  int threads = 2;            // fusion and gain threads; flight, map and log identical for any
+
+  void Check();  // applies compat and threads to the sub-options; throws UsageError
+};
+
+// Adds every explore option to `cli`: the one mapping between ExploreOptions and the command line,
+// the --config YAML and the options JSON a run records.
+void AddExploreOptions(CLI::App& cli, ExploreOptions& options);
+
+// The options of the run's last successful semexp-explore, parsed strictly (every option recorded,
+// nothing unknown) and checked; the world is the run's copy, RUN/world.json. Throws Error naming
+// run.db (and the stage run) when there is none or the record does not match the options.
+ExploreOptions RecordedExploreOptions(db::Database& database, const std::filesystem::path& run_dir);
+
+}  // namespace semexp::stages
