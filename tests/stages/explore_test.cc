@@ -118,6 +118,32 @@ TEST(Explore, OfflineChainReproducesTheLoopsMapAndReplayVerifies) {
   EXPECT_NE(bad.err.find("iteration 5: decision differs"), std::string::npos) << bad.err;
 }
 
+// Replay re-reads the options explore recorded strictly: a record without an option explore
+// declares, or with one it does not, is refused naming run.db and the stage run.
+TEST(Explore, ReplayRefusesARecordThatIsNotExploresOptions) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(run)).exit_code, 0);
+  const int64_t id = testing::QueryInt(run, "SELECT id FROM stage_runs WHERE stage = 'explore'");
+  const std::string where =
+      (run / "run.db").string() + ": stage_runs " + std::to_string(id) + " options_json: ";
+  auto edit = [&](const std::string& json) {
+    db::Database database = db::Database::Open(run / "run.db");
+    database.Exec("UPDATE stage_runs SET options_json = " + json + " WHERE stage = 'explore'");
+  };
+  const std::string replay = "--quiet --mode verify --run " + run.string();
+
+  edit("json_remove(options_json, '$.utility')");
+  CommandResult r = RunStage("semexp-replay", replay);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "semexp-replay: error: " + where + "missing option --utility\n");
+
+  edit("json_set(options_json, '$.utility', 'volumetric', '$.gain-radius', '5')");
+  r = RunStage("semexp-replay", replay);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "semexp-replay: error: " + where + "unknown option --gain-radius (renamed?)\n");
+}
+
 TEST(Explore, BadInputIsRefusedBeforeAnyWork) {
   TempDir dir;
   const std::string base = "--quiet --world " + World("simple_room") + " --iterations 2 --run ";

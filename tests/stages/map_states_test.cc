@@ -42,7 +42,9 @@ void ExpectSameLeaves(const map::SemanticOcTree& a, const map::SemanticOcTree& b
     const map::TopK* ta = a.FindTopK(*ia);
     const map::TopK* tb = b.FindTopK(*ib);
     ASSERT_EQ(ta == nullptr, tb == nullptr) << where << ", leaf " << n;
-    if (ta != nullptr) ASSERT_EQ(*ta, *tb) << where << ", leaf " << n;
+    if (ta != nullptr) {
+      ASSERT_EQ(*ta, *tb) << where << ", leaf " << n;
+    }
   }
   EXPECT_GT(n, 1000U) << where;
 }
@@ -129,7 +131,7 @@ fs::path SmallRun(const fs::path& dir) {
 
 TEST(MapStates, ReplayAndMetricsNeedNoClouds) {
   TempDir dir;
-  const fs::path run = SmallRun(dir);
+  const fs::path run = SmallRun(dir.path());
   const std::string r = " --quiet --run " + run.string();
   ASSERT_EQ(RunStage("semexp-annotate", r.substr(1)).exit_code, 0);
   ASSERT_EQ(RunStage("semexp-fuse", r.substr(1)).exit_code, 0);
@@ -151,7 +153,7 @@ TEST(MapStates, ReplayAndMetricsNeedNoClouds) {
 
 TEST(MapStates, IntermediatesAreRemovedOnlyWhenAsked) {
   TempDir dir;
-  const fs::path run = SmallRun(dir);
+  const fs::path run = SmallRun(dir.path());
   const std::string r = " --quiet --run " + run.string();
   ASSERT_EQ(RunStage("semexp-annotate", "--keep-segmentation false" + r).exit_code, 0);
   EXPECT_FALSE(fs::exists(run / "segmentation"));
@@ -169,7 +171,7 @@ TEST(MapStates, IntermediatesAreRemovedOnlyWhenAsked) {
 
 TEST(MapStates, DamagedOrMissingLogIsAnErrorNamingFileAndFrame) {
   TempDir dir;
-  const fs::path run = SmallRun(dir);
+  const fs::path run = SmallRun(dir.path());
   const std::string r = " --quiet --run " + run.string();
   ASSERT_EQ(RunStage("semexp-annotate", r.substr(1)).exit_code, 0);
   ASSERT_EQ(RunStage("semexp-fuse", r.substr(1)).exit_code, 0);

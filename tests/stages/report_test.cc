@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "pipeline/db/database.h"
 #include "tests/support/run_command.h"
 #include "tests/support/stage_test.h"
 
@@ -232,6 +233,36 @@ TEST_F(Report, RunWithoutMetricsNamesTheStageToRunFirst) {
                                     " " + (*dir_ / "vol").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("run given twice"), std::string::npos) << r.err;
+}
+
+// The report reads a run's configuration through explore's own options: a record without an
+// option explore declares, or with one it does not, is refused naming run.db and the stage run
+// (never a blank column).
+TEST_F(Report, RefusesAnExploreRecordThatIsNotExploresOptions) {
+  TempDir dir;
+  const fs::path run = dir / "vol";
+  fs::copy(*dir_ / "vol", run, fs::copy_options::recursive);
+  const int64_t id = testing::QueryInt(
+      run, "SELECT max(id) FROM stage_runs WHERE stage = 'explore' AND status = 'ok'");
+  const std::string where =
+      (run / "run.db").string() + ": stage_runs " + std::to_string(id) + " options_json: ";
+  auto edit = [&](const std::string& json) {
+    db::Database database = db::Database::Open(run / "run.db");
+    database.Exec("UPDATE stage_runs SET options_json = " + json + " WHERE id = " +
+                  std::to_string(id));
+  };
+  const fs::path out = dir / "report";
+
+  edit("json_remove(options_json, '$.utility')");
+  CommandResult r = RunStage("semexp-report", "--quiet --out " + out.string() + " " + run.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "semexp-report: error: " + where + "missing option --utility\n");
+
+  edit("json_set(options_json, '$.utility', 'volumetric', '$.utility-name', 'svv')");
+  r = RunStage("semexp-report", "--quiet --out " + out.string() + " " + run.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "semexp-report: error: " + where + "unknown option --utility-name (renamed?)\n");
+  EXPECT_FALSE(fs::exists(out / "index.html"));
 }
 
 }  // namespace
