@@ -157,10 +157,15 @@ namespace {
 void RequireLoopMap(const io::MapLogHeader& log, const map::IntegratorOptions& loop,
                     const fs::path& run_dir) {
   const io::MapLogHeader want = io::MapLogHeader::From(loop);
+  auto describe = [](const io::MapLogHeader& h) {
+    return "resolution " + std::to_string(h.resolution) + ", fusion " +
+           (h.fusion == map::Fusion::kMax ? "max" : "bayes") + ", hit/miss " +
+           std::to_string(h.prob_hit) + "/" + std::to_string(h.prob_miss) + ", clamp " +
+           std::to_string(h.clamp_min) + ".." + std::to_string(h.clamp_max);
+  };
   Require(log == want, (run_dir / "map" / "changes.log").string(), "header",
-          "fused with other map options than the exploration loop (resolution " +
-              std::to_string(log.resolution) + " vs " + std::to_string(want.resolution) +
-              "): rerun semexp-fuse with the loop's options to verify");
+          "fused with other map options (" + describe(log) + ") than the exploration loop (" +
+              describe(want) + "): rerun semexp-fuse with the loop's options to verify");
 }
 
 // Re-plans iteration `r` on `visibility`'s map and requires the recorded decision; returns the
