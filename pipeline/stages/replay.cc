@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "pipeline/app/cli.h"
@@ -242,6 +243,9 @@ void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
     progress.Tick();
   }
   progress.Done();
+  // The rest of the log too: a log that does not end with the flight is an error, not a result.
+  states.AdvanceThrough(std::numeric_limits<int>::max());
+  states.RequireEnd();
   ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "map" / "changes.log");
   if (!verify) WriteScores(*ctx.db, ctx.run->id(), scores);
   ctx.Log(app::ChoiceName(kModeNames, options.mode) + ": " + std::to_string(recorded.size()) +
