@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <iostream>
-#include <regex>
 
 #include "pipeline/app/cli.h"
 #include "pipeline/core/error.h"
@@ -16,11 +15,10 @@ std::string Version() { return SEMEXP_VERSION; }
 
 namespace {
 
-// An error found while writing under a staging name (RUN/.map.tmp-123/map.ot, see StagingDir and
-// WriteFileAtomic) names the output the user knows (RUN/map/map.ot): the staged one is gone.
+// An error found while writing under a staging name (RUN/.map.tmp-123/map.ot, see StagingName)
+// names the output the user knows (RUN/map/map.ot): the staged one is gone.
 Error NamingPublishedFile(const Error& e) {
-  static const std::regex kStaged(R"((^|/)\.([^/]+)\.tmp-[0-9]+(/|$))");
-  const std::string file = std::regex_replace(e.file(), kStaged, "$1$2$3");
+  const std::string file = PublishedPath(e.file());
   return file == e.file() ? e : Error(file, e.field(), e.message(), e.code());
 }
 

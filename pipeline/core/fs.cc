@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <regex>
 
 #include "pipeline/core/error.h"
 
@@ -16,6 +17,17 @@ namespace semexp {
 namespace {
 
 std::string ErrnoText() { return std::strerror(errno); }
+
+constexpr std::string_view kStagingInfix = ".tmp-";
+
+// ".NAME.tmp-": every staging name of `target`, whatever the pid.
+std::string StagingPrefix(const fs::path& target) {
+  // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
+  std::string prefix = ".";
+  prefix += target.filename().string();
+  prefix += kStagingInfix;
+  return prefix;
+}
 
 void WriteAll(int fd, std::string_view bytes, const fs::path& path) {
   size_t done = 0;
@@ -58,8 +70,19 @@ class Sha256Hasher {
 
 }  // namespace
 
+fs::path StagingName(const fs::path& target) {
+  return target.parent_path() / (StagingPrefix(target) + std::to_string(::getpid()));
+}
+
+bool IsStagingName(std::string_view name) { return name.find(kStagingInfix) != name.npos; }
+
+std::string PublishedPath(const std::string& path) {
+  static const std::regex kStaged(R"((^|/)\.([^/]+)\.tmp-[0-9]+(/|$))");
+  return std::regex_replace(path, kStaged, "$1$2$3");
+}
+
 void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
-  const fs::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
+  const fs::path tmp = StagingName(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw Error(path.string(), "", "cannot create file: " + ErrnoText());
   try {
@@ -123,18 +146,32 @@ std::string RelativeTo(const fs::path& path, const fs::path& base) {
   return rel.generic_string();
 }
 
+StagingFile::StagingFile(fs::path target)
+    : target_(std::move(target)), staging_(StagingName(target_)) {}
+
+StagingFile::~StagingFile() {
+  if (!committed_) {
+    std::error_code ignored;
+    fs::remove(staging_, ignored);
+  }
+}
+
+void StagingFile::Commit() {
+  std::error_code ec;
+  fs::rename(staging_, target_, ec);
+  if (ec) throw Error(target_.string(), "", "cannot publish: " + ec.message());
+  committed_ = true;
+}
+
 StagingDir::StagingDir(fs::path target) : target_(std::move(target)) {
   const fs::path parent = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
   EnsureWritableDir(parent);
-  // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
-  std::string stem = ".";
-  stem += target_.filename().string();
-  stem += ".tmp-";
+  const std::string stem = StagingPrefix(target_);
   // A killed earlier run may have left its staging directory behind: nothing in it is valid.
   for (const auto& entry : fs::directory_iterator(parent)) {
     if (entry.path().filename().string().rfind(stem, 0) == 0) fs::remove_all(entry.path());
   }
-  staging_ = parent / (stem + std::to_string(::getpid()));
+  staging_ = parent / StagingName(target_).filename();
   std::error_code ec;
   fs::create_directory(staging_, ec);
   if (ec) throw Error(staging_.string(), "", "cannot create directory: " + ec.message());

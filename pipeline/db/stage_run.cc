@@ -91,11 +91,10 @@ void MarkInterruptedLocked(Database& db) {
   }
 }
 
-// Part of a path that marks work in progress (WriteFileAtomic, StagingDir).
+// Part of a path that marks work in progress (StagingName).
 bool IsTemporary(const fs::path& relative) {
-  return std::any_of(relative.begin(), relative.end(), [](const fs::path& part) {
-    return part.string().find(".tmp-") != std::string::npos;
-  });
+  return std::any_of(relative.begin(), relative.end(),
+                     [](const fs::path& part) { return IsStagingName(part.string()); });
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/fs.h"
 
 namespace semexp::io::pcd {
 
@@ -62,7 +63,7 @@ void BlockReader::Fail(const std::string& what) const {
 
 AtomicFileWriter::AtomicFileWriter(const fs::path& path)
     : path_(path),
-      tmp_(path.string() + ".tmp-" + std::to_string(::getpid())),
+      tmp_(StagingName(path).string()),
       buffer_(new char[kBlock]) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) Fail("cannot create file");

@@ -1,7 +1,5 @@
 #include "pipeline/plot/plot.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 
@@ -101,7 +99,7 @@ const std::string& PlotFont(const std::string& file, const fs::path& cwd) {
 class WorkDir {
  public:
   WorkDir(const fs::path& dir, const std::string& name)
-      : path_(dir / ("." + name + ".plot-tmp-" + std::to_string(::getpid()))) {
+      : path_(StagingName(dir / name)) {
     std::error_code ec;
     fs::remove_all(path_, ec);
     fs::create_directory(path_, ec);

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <numbers>
@@ -113,6 +114,46 @@ TEST(Fs, StagingDirPublishesOnlyOnCommit) {
   size_t entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path())) ++entries;
   EXPECT_EQ(entries, 1U);  // no staging leftovers
+}
+
+TEST(Fs, OneStagingNameForFilesAndDirectories) {
+  const std::string pid = std::to_string(::getpid());
+  EXPECT_EQ(StagingName("run/map/explore_final.ot"),
+            fs::path("run/map/.explore_final.ot.tmp-" + pid));
+  EXPECT_EQ(StagingName("x.txt"), fs::path(".x.txt.tmp-" + pid));
+  EXPECT_TRUE(IsStagingName(".flight.tmp-12"));
+  EXPECT_TRUE(IsStagingName(".map.tmp-12.old"));
+  EXPECT_FALSE(IsStagingName("map.ot"));
+  EXPECT_EQ(PublishedPath("run/.map.tmp-123/map.ot"), "run/map/map.ot");
+  EXPECT_EQ(PublishedPath("run/map/.explore_final.ot.tmp-9"), "run/map/explore_final.ot");
+  EXPECT_EQ(PublishedPath("run/map/map.ot"), "run/map/map.ot");
+
+  TempDir dir;
+  StagingDir staged_dir(dir / "flight");
+  EXPECT_EQ(staged_dir.path(), StagingName(dir / "flight"));
+}
+
+TEST(Fs, StagingFilePublishesOnlyOnCommit) {
+  TempDir dir;
+  const fs::path target = dir / "map.ot";
+  WriteText(target, "previous");
+  {
+    StagingFile staging(target);
+    EXPECT_EQ(staging.path(), StagingName(target));
+    WriteText(staging.path(), "half");
+  }
+  EXPECT_EQ(ReadText(target), "previous");
+  {
+    StagingFile staging(target);
+    WriteText(staging.path(), "done");
+    staging.Commit();
+  }
+  EXPECT_EQ(ReadText(target), "done");
+  size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path())) ++entries;
+  EXPECT_EQ(entries, 1U);  // no staging leftovers
+  StagingFile missing(dir / "never_written");
+  EXPECT_THROW(missing.Commit(), Error);
 }
 
 TEST(Fs, UnwritableDirectoryIsAnError) {
