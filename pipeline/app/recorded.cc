@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/db/stage_runs.h"
 
 namespace semexp::app {
 
@@ -13,16 +14,12 @@ std::string OptionsField(const RecordedOptions& recorded) {
 
 std::optional<RecordedOptions> RecordedOptionsJson(db::Database& database,
                                                    const std::string& stage) {
-  auto q = database.Prepare(
-      "SELECT id, options_json FROM stage_runs WHERE stage = ? AND status = 'ok' "
-      "ORDER BY id DESC LIMIT 1");
-  q.BindAll(stage);
-  if (!q.Step()) return std::nullopt;
+  const std::optional<db::RecordedRun> run = db::LastOkRun(database, stage);
+  if (!run) return std::nullopt;
   RecordedOptions recorded;
-  recorded.stage_run_id = q.Int64(0);
-  const std::string text = q.Text(1);
+  recorded.stage_run_id = run->id;
   try {
-    recorded.options = nlohmann::json::parse(text);
+    recorded.options = nlohmann::json::parse(run->options_json);
   } catch (const nlohmann::json::exception& e) {
     throw Error(database.path().string(), OptionsField(recorded),
                 "recorded " + stage + " options are not JSON: " + e.what());

@@ -4,13 +4,9 @@
 
 #include "pipeline/audit/history.h"
 #include "pipeline/core/error.h"
+#include "pipeline/db/voxel_updates.h"
 
 namespace semexp::audit {
-
-const char* const kFlipScanSql =
-    "SELECT key_x, key_y, key_z, stage_run_id, fused_class FROM voxel_updates AS u"
-    " WHERE EXISTS (SELECT 1 FROM stage_runs AS s WHERE s.id = u.stage_run_id AND s.status = 'ok')"
-    " ORDER BY key_x, key_y, key_z, id";
 
 namespace {
 
@@ -134,21 +130,19 @@ class Scan {
 
 FlipReport ScanFlips(db::Database& database, const FlipQuery& query) {
   Scan scan(database, query);
-  auto q = database.Prepare(kFlipScanSql);
-  while (q.Step()) {
-    const VoxelKey key{static_cast<int>(q.Int64(0)), static_cast<int>(q.Int64(1)),
-                       static_cast<int>(q.Int64(2))};
+  db::ScanFusedClasses(database, [&](const db::FusedClassRow& row) {
+    const VoxelKey key{row.key.x, row.key.y, row.key.z};
     int fused = kNone;
-    if (!q.IsNull(4)) {
-      const int64_t id = q.Int64(4);
+    if (row.fused_class) {
+      const int64_t id = *row.fused_class;
       if (id < 0 || id >= kClasses - 1) {
         throw Error(database.path().string(), "voxel_updates.fused_class",
                     "class id " + std::to_string(id) + " at key " + key.Text() + " outside 0..254");
       }
       fused = static_cast<int>(id);
     }
-    scan.Row(key, q.Int64(3), fused);
-  }
+    scan.Row(key, row.stage_run_id, fused);
+  });
   return scan.Report();
 }
 

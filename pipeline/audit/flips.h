@@ -16,6 +16,7 @@
 
 #include "pipeline/audit/grid.h"
 #include "pipeline/db/database.h"
+#include "pipeline/db/voxel_updates.h"
 
 namespace semexp::audit {
 
@@ -67,10 +68,9 @@ struct FlipReport {
   FlipSummary summary;  // over every voxel the query selects
 };
 
-// The whole-table scan: voxel_updates of fuse runs that ended `ok`, in key order, each voxel's
-// updates in id order, answered by the index voxel_updates_by_key (its entries end in the rowid)
-// without a sort; the run's status by the primary key of stage_runs.
-extern const char* const kFlipScanSql;
+// The whole-table scan ScanFlips streams (voxel_updates of fuse runs that ended `ok`, in key
+// order, by the index voxel_updates_by_key without a sort); pipeline/db/voxel_updates.h.
+using db::kFlipScanSql;
 
 // One ordered scan with streaming aggregation: memory independent of the number of rows (the
 // ranking keeps `top` voxels, the summary fixed class tables).

@@ -7,19 +7,21 @@
 #include "pipeline/app/recorded.h"
 #include "pipeline/audit/text.h"
 #include "pipeline/core/error.h"
+#include "pipeline/db/frames.h"
+#include "pipeline/db/stage_runs.h"
+#include "pipeline/db/voxel_updates.h"
 
 namespace semexp::audit {
 
 std::map<int64_t, std::string> FuseModes(db::Database& database) {
   std::map<int64_t, std::string> modes;
-  auto q = database.Prepare("SELECT id, options_json FROM stage_runs WHERE stage = 'fuse'");
-  while (q.Step()) {
+  for (const db::RecordedRun& run : db::RunsOf(database, "fuse")) {
     std::string mode = "unknown";
-    const nlohmann::json options = nlohmann::json::parse(q.Text(1), nullptr, false);
+    const nlohmann::json options = nlohmann::json::parse(run.options_json, nullptr, false);
     if (options.is_object() && options.contains("fusion") && options["fusion"].is_string()) {
       mode = options["fusion"].get<std::string>();
     }
-    modes[q.Int64(0)] = mode;
+    modes[run.id] = mode;
   }
   return modes;
 }
@@ -37,8 +39,7 @@ RunHistory RunHistory::Open(db::Database& database, const fs::path& run_dir) {
   Require(fuse.history, db_file, "voxel_updates",
           "no voxel history: the last semexp-fuse ran with --history false (rerun semexp-fuse "
           "--history true)");
-  auto any = database.Prepare("SELECT 1 FROM voxel_updates LIMIT 1");
-  Require(any.Step(), db_file, "voxel_updates",
+  Require(db::HasVoxelUpdates(database), db_file, "voxel_updates",
           "empty: the last semexp-fuse recorded no labelled voxel (its clouds carry no labels: "
           "run semexp-segment with a backend other than none, then semexp-annotate and "
           "semexp-fuse)");
@@ -83,9 +84,9 @@ std::optional<Eigen::Vector3d> RunHistory::FlightCamera(const std::string& times
 }
 
 std::optional<Eigen::Vector3d> RunHistory::Camera(const std::string& timestamp) const {
-  auto q = db_->Prepare("SELECT tx, ty, tz FROM frames WHERE timestamp = ?");
-  q.BindAll(timestamp);
-  if (q.Step()) return Eigen::Vector3d(q.Double(0), q.Double(1), q.Double(2));
+  if (const std::optional<db::Position> p = db::FrameCamera(*db_, timestamp)) {
+    return Eigen::Vector3d(p->x, p->y, p->z);
+  }
   return FlightCamera(timestamp);
 }
 

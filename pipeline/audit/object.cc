@@ -4,15 +4,12 @@
 #include <map>
 #include <set>
 #include <unordered_map>
+#include <vector>
+
+#include "pipeline/db/voxel_updates.h"
 
 namespace semexp::audit {
 namespace {
-
-constexpr const char* kVoxelRowsSql =
-    "SELECT frame, iteration, observed_class, fused_class, fused_conf, visits"
-    " FROM voxel_updates AS u WHERE key_x = ?1 AND key_y = ?2 AND key_z = ?3"
-    " AND EXISTS (SELECT 1 FROM stage_runs AS s WHERE s.id = u.stage_run_id AND s.status = 'ok')"
-    " ORDER BY id";
 
 struct FrameCounts {
   int iteration = 0;
@@ -35,7 +32,8 @@ ObjectReport BuildObjectReport(const RunHistory& history, const world::World& wo
   std::map<int, ObjectReport::Confusion> confusions;
   std::set<int> neighbour_classes;
   std::unordered_map<std::string, FrameCounts> frames;
-  auto rows = history.db().Prepare(kVoxelRowsSql);
+  db::KeyUpdates key_updates(history.db());
+  std::vector<db::KeyUpdateRow> rows;
   for (uint64_t i = 0; i < truth.grid.size(); ++i) {
     const uint32_t* begin = truth.surface_objects.data() + truth.surface_begin[i];
     const uint32_t* end = truth.surface_objects.data() + truth.surface_begin[i + 1];
@@ -48,23 +46,24 @@ ObjectReport BuildObjectReport(const RunHistory& history, const world::World& wo
       }
     }
 
-    rows.Reset();
-    rows.BindAll(static_cast<int>(truth.grid.Key(i, 0)), static_cast<int>(truth.grid.Key(i, 1)),
-                 static_cast<int>(truth.grid.Key(i, 2)));
+    key_updates.Read({static_cast<int>(truth.grid.Key(i, 0)),
+                      static_cast<int>(truth.grid.Key(i, 1)),
+                      static_cast<int>(truth.grid.Key(i, 2))},
+                     rows);
     std::optional<int> last;
     double last_confidence = 0;
     int last_visits = 0;
     int64_t updates = 0;
     std::set<int> ever_confused;
-    while (rows.Step()) {
+    for (const db::KeyUpdateRow& row : rows) {
       ++updates;
-      FrameCounts& f = frames[rows.Text(0)];
-      f.iteration = static_cast<int>(rows.Int64(1));
+      FrameCounts& f = frames[row.frame];
+      f.iteration = row.iteration;
       ++f.observations;
-      if (!rows.IsNull(2) && rows.Int64(2) == own) ++f.own_class;
-      last = rows.IsNull(3) ? std::nullopt : std::optional<int>(static_cast<int>(rows.Int64(3)));
-      last_confidence = rows.IsNull(4) ? 0 : rows.Double(4);
-      last_visits = static_cast<int>(rows.Int64(5));
+      if (row.observed_class && *row.observed_class == own) ++f.own_class;
+      last = row.fused_class;
+      last_confidence = row.fused_conf.value_or(0);
+      last_visits = row.visits;
       if (last && *last != own && !neighbours.contains(*last)) {
         ++confusions[*last].updates;
         ever_confused.insert(*last);

@@ -8,6 +8,7 @@
 
 #include "pipeline/audit/grid.h"
 #include "pipeline/db/database.h"
+#include "pipeline/db/voxel_updates.h"
 
 namespace semexp::audit {
 
@@ -26,11 +27,10 @@ struct Observation {
   double occupancy = 0;
 };
 
-// The query of one voxel's updates, in update order, with each frame's camera position; only rows
-// of fuse runs that ended `ok` (a killed or running fuse's partial rows are not history). Binds the
-// key as ?1, ?2, ?3 and is answered by the index voxel_updates_by_key (key_x, key_y, key_z),
-// whose entries end in the rowid, so ORDER BY id needs no sort; frames by its primary key.
-extern const char* const kVoxelHistorySql;
+// The query ReadVoxelHistory runs: one voxel's updates of fuse runs that ended `ok`, in update
+// order, with each frame's camera position, by the index voxel_updates_by_key without a sort;
+// pipeline/db/voxel_updates.h.
+using db::kVoxelHistorySql;
 
 // Every recorded update of `key`, in update order (empty when it has none).
 std::vector<Observation> ReadVoxelHistory(db::Database& database, const VoxelKey& key);

@@ -62,7 +62,7 @@ bool HasVoxelUpdates(Database& db) {
   return any.Step() && any.Int64(0) != 0;
 }
 
-std::vector<VoxelHistoryRow> ReadVoxelHistory(Database& db, const UpdateKey& key) {
+std::vector<VoxelHistoryRow> ReadVoxelHistoryRows(Database& db, const UpdateKey& key) {
   auto q = db.Prepare(kVoxelHistorySql);
   q.BindAll(key.x, key.y, key.z);
   std::vector<VoxelHistoryRow> history;

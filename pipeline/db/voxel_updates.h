@@ -67,7 +67,7 @@ struct VoxelHistoryRow {
 extern const char* const kVoxelHistorySql;
 
 // Every update of `key` (kVoxelHistorySql), in update order; empty when it has none.
-std::vector<VoxelHistoryRow> ReadVoxelHistory(Database& db, const UpdateKey& key);
+std::vector<VoxelHistoryRow> ReadVoxelHistoryRows(Database& db, const UpdateKey& key);
 
 // One update of one voxel, without its frame's camera.
 struct KeyUpdateRow {

@@ -8,6 +8,9 @@
 #include "pipeline/core/fs.h"
 #include "pipeline/core/labels.h"
 #include "pipeline/db/database.h"
+#include "pipeline/db/metrics.h"
+#include "pipeline/db/stage_runs.h"
+#include "pipeline/db/voxel_updates.h"
 #include "pipeline/io/flight.h"
 
 namespace semexp::report {
@@ -25,19 +28,15 @@ std::string JsonString(const nlohmann::json& j, const std::string& key) {
 }
 
 void ReadStages(db::Database& db, RunData& run) {
-  auto q = db.Prepare(
-      "SELECT stage, version, command_line, options_json, started_at, coalesce(wall_seconds, 0),"
-      " coalesce(peak_rss_mb, 0) FROM stage_runs s WHERE status = 'ok' AND id = (SELECT max(id)"
-      " FROM stage_runs t WHERE t.stage = s.stage AND t.status = 'ok')");
-  while (q.Step()) {
+  for (db::StageRunSummary& s : db::LastOkRunOfEachStage(db)) {
     StageRow row;
-    row.stage = q.Text(0);
-    row.version = q.Text(1);
-    row.command_line = q.Text(2);
-    row.options_json = q.Text(3);
-    row.started_at = q.Text(4);
-    row.wall_seconds = q.Double(5);
-    row.peak_rss_mb = q.Double(6);
+    row.stage = std::move(s.stage);
+    row.version = std::move(s.version);
+    row.command_line = std::move(s.command_line);
+    row.options_json = std::move(s.options_json);
+    row.started_at = std::move(s.started_at);
+    row.wall_seconds = s.wall_seconds;
+    row.peak_rss_mb = s.peak_rss_mb;
     run.stages.push_back(std::move(row));
   }
   auto rank = [](const std::string& s) {
@@ -64,8 +63,7 @@ std::string ClassName(const LabelSet& labels, int id) {
 }
 
 void ReadFlips(db::Database& db, const LabelSet& labels, RunData& run) {
-  auto any = db.Prepare("SELECT EXISTS (SELECT 1 FROM voxel_updates)");
-  if (!any.Step() || any.Int64(0) == 0) return;
+  if (!db::HasVoxelUpdates(db)) return;
   const audit::FlipSummary summary = audit::SummarizeFlips(db);
   run.flips.available = true;
   run.flips.voxels = summary.voxels;
@@ -78,19 +76,16 @@ void ReadFlips(db::Database& db, const LabelSet& labels, RunData& run) {
 }
 
 void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
-  auto it = db.Prepare(
-      "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
-      " occupied_low_conf, occupied_high_conf, unknown FROM iteration_metrics ORDER BY iteration");
-  while (it.Step()) {
+  for (const db::IterationMetricsRow& m : db::ReadIterationMetrics(db)) {
     IterationRow r;
-    r.iteration = static_cast<int>(it.Int64(0));
-    r.coverage_bounds = it.Double(1);
-    r.coverage_observable = it.Double(2);
-    r.free = it.Int64(3);
-    r.occupied_unlabelled = it.Int64(4);
-    r.occupied_low_conf = it.Int64(5);
-    r.occupied_high_conf = it.Int64(6);
-    r.unknown = it.Int64(7);
+    r.iteration = m.iteration;
+    r.coverage_bounds = m.coverage_bounds;
+    r.coverage_observable = m.coverage_observable;
+    r.free = m.free;
+    r.occupied_unlabelled = m.occupied_unlabelled;
+    r.occupied_low_conf = m.occupied_low_conf;
+    r.occupied_high_conf = m.occupied_high_conf;
+    r.unknown = m.unknown;
     run.iterations.push_back(r);
   }
   Require(!run.iterations.empty(), db_file, "iteration_metrics",
@@ -98,33 +93,24 @@ void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
 
   const LabelSet labels = LabelSet::LoadNamed(io::ReadFlight(run.dir / "flight").label_set);
   ReadFlips(db, labels, run);
-  auto cl = db.Prepare(
-      "SELECT iteration, class_id, occupied_voxels FROM class_metrics ORDER BY class_id, "
-      "iteration");
   const int first = run.iterations.front().iteration;
-  while (cl.Step()) {
-    const int64_t i = cl.Int64(0) - first;
-    const int id = static_cast<int>(cl.Int64(1));
+  for (const db::ClassMetricsRow& c : db::ReadClassMetrics(db)) {
+    const int64_t i = static_cast<int64_t>(c.iteration) - first;
     if (i < 0 || i >= static_cast<int64_t>(run.iterations.size())) continue;
-    const std::string name = ClassName(labels, id);
+    const std::string name = ClassName(labels, c.class_id);
     auto& series = run.class_voxels[name];
     series.resize(run.iterations.size(), 0);
-    series[static_cast<size_t>(i)] = cl.Int64(2);
+    series[static_cast<size_t>(i)] = c.occupied_voxels;
   }
 
-  auto ob = db.Prepare(
-      "SELECT o.name, o.class_name, m.surface_voxels, m.occupied_with_class, m.detected,"
-      " m.sufficiently_labelled FROM object_metrics m JOIN objects o ON o.id = m.object_id"
-      " WHERE m.iteration = ? ORDER BY o.id");
-  ob.BindAll(static_cast<int64_t>(run.iterations.back().iteration));
-  while (ob.Step()) {
+  for (db::NamedObjectMetrics& m : db::ReadObjectMetricsAt(db, run.iterations.back().iteration)) {
     ObjectRow o;
-    o.name = ob.Text(0);
-    o.class_name = ob.Text(1);
-    o.surface_voxels = ob.Int64(2);
-    o.occupied_with_class = ob.Int64(3);
-    o.detected = ob.Int64(4) != 0;
-    o.sufficiently_labelled = ob.Int64(5) != 0;
+    o.name = std::move(m.name);
+    o.class_name = std::move(m.class_name);
+    o.surface_voxels = m.metrics.surface_voxels;
+    o.occupied_with_class = m.metrics.occupied_with_class;
+    o.detected = m.metrics.detected;
+    o.sufficiently_labelled = m.metrics.sufficiently_labelled;
     run.objects.push_back(std::move(o));
   }
 }
@@ -133,11 +119,8 @@ void ReadFingerprints(db::Database& db, RunData& run) {
   // The newest recorded hash of each file that identifies the run.
   for (const char* path : {"world.json", "flight/flight.yaml", "flight/groundtruth.txt",
                            "map/map.ot", "metrics/iterations.csv"}) {
-    auto q = db.Prepare(
-        "SELECT sha256 FROM artifacts WHERE path = ? AND role = 'out' ORDER BY id DESC LIMIT 1");
-    q.BindAll(std::string(path));
-    if (q.Step()) {
-      run.fingerprints.push_back({path, q.Text(0)});
+    if (const std::optional<std::string> sha256 = db::LastOutputSha256(db, path)) {
+      run.fingerprints.push_back({path, *sha256});
     } else if (fs::exists(run.dir / path)) {
       run.fingerprints.push_back({path, Sha256File(run.dir / path)});
     }

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "pipeline/core/error.h"
+#include "pipeline/db/metrics.h"
 
 namespace semexp::stages {
 
@@ -57,11 +58,9 @@ bool Distinct(const Rgb& c, const std::vector<Rgb>& chosen) {
 
 // The recorded --confidence-threshold of the metrics run that wrote the rows, or "".
 std::string RecordedThreshold(db::Database& database) {
-  auto q = database.Prepare(
-      "SELECT options_json FROM stage_runs WHERE id ="
-      " (SELECT stage_run_id FROM iteration_metrics ORDER BY iteration LIMIT 1)");
-  if (!q.Step()) return "";
-  const nlohmann::json options = nlohmann::json::parse(q.Text(0), nullptr, false);
+  const std::optional<std::string> recorded = db::MetricsRunOptionsJson(database);
+  if (!recorded) return "";
+  const nlohmann::json options = nlohmann::json::parse(*recorded, nullptr, false);
   if (!options.is_object()) return "";
   const auto it = options.find("confidence-threshold");
   if (it == options.end() || !it->is_string()) return "";
@@ -130,34 +129,27 @@ plot::Plot ClassesPlot(const RunMetrics& m, const LabelSet& labels, const std::s
 
 RunMetrics ReadRunMetrics(db::Database& database, const fs::path& db_path) {
   RunMetrics m;
-  auto it = database.Prepare(
-      "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
-      " occupied_low_conf, occupied_high_conf, unknown FROM iteration_metrics ORDER BY iteration");
   std::map<int64_t, size_t> index;
-  while (it.Step()) {
-    index[it.Int64(0)] = m.iteration.size();
-    m.iteration.push_back(static_cast<double>(it.Int64(0)));
-    m.coverage_bounds.push_back(it.Double(1));
-    m.coverage_observable.push_back(it.Double(2));
-    m.free.push_back(static_cast<double>(it.Int64(3)));
-    m.occupied_unlabelled.push_back(static_cast<double>(it.Int64(4)));
-    m.occupied_low_conf.push_back(static_cast<double>(it.Int64(5)));
-    m.occupied_high_conf.push_back(static_cast<double>(it.Int64(6)));
-    m.unknown.push_back(static_cast<double>(it.Int64(7)));
+  for (const db::IterationMetricsRow& r : db::ReadIterationMetrics(database)) {
+    index[r.iteration] = m.iteration.size();
+    m.iteration.push_back(static_cast<double>(r.iteration));
+    m.coverage_bounds.push_back(r.coverage_bounds);
+    m.coverage_observable.push_back(r.coverage_observable);
+    m.free.push_back(static_cast<double>(r.free));
+    m.occupied_unlabelled.push_back(static_cast<double>(r.occupied_unlabelled));
+    m.occupied_low_conf.push_back(static_cast<double>(r.occupied_low_conf));
+    m.occupied_high_conf.push_back(static_cast<double>(r.occupied_high_conf));
+    m.unknown.push_back(static_cast<double>(r.unknown));
   }
   Require(!m.iteration.empty(), db_path.string(), "iteration_metrics",
           "empty (run semexp-metrics first)");
 
-  auto cl = database.Prepare(
-      "SELECT iteration, class_id, occupied_voxels FROM class_metrics WHERE class_id IN"
-      " (SELECT class_id FROM class_metrics WHERE occupied_voxels > 0)"
-      " ORDER BY class_id, iteration");
-  while (cl.Step()) {
-    const auto found = index.find(cl.Int64(0));
+  for (const db::ClassMetricsRow& c : db::ReadClassMetrics(database, db::ClassRows::kEverOccupied)) {
+    const auto found = index.find(c.iteration);
     if (found == index.end()) continue;  // cannot happen: class_metrics references iterations
-    auto [voxels, added] = m.class_voxels.try_emplace(static_cast<int>(cl.Int64(1)));
+    auto [voxels, added] = m.class_voxels.try_emplace(c.class_id);
     if (added) voxels->second.assign(m.iteration.size(), std::nan(""));
-    voxels->second[found->second] = static_cast<double>(cl.Int64(2));
+    voxels->second[found->second] = static_cast<double>(c.occupied_voxels);
   }
   const std::string threshold = RecordedThreshold(database);
   if (!threshold.empty()) m.confidence_threshold = threshold;

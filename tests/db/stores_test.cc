@@ -212,7 +212,7 @@ TEST_F(StoreTest, VoxelHistoryReadsOnlyOkRunsInUpdateOrder) {
   InsertVoxelUpdates(db(), killed, "0.0", 0, first);
   EXPECT_TRUE(HasVoxelUpdates(db()));
 
-  const std::vector<VoxelHistoryRow> history = ReadVoxelHistory(db(), key);
+  const std::vector<VoxelHistoryRow> history = ReadVoxelHistoryRows(db(), key);
   ASSERT_EQ(history.size(), 2U);
   EXPECT_LT(history[0].id, history[1].id);
   EXPECT_EQ(history[0].stage_run_id, ok);
