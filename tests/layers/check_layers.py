@@ -4,7 +4,8 @@
 Algorithm modules (core, world, render, sensor, segmentation, cloud, map, planner, metrics, plot)
 include no header of, and link no target of, the file formats, the run database, the stage
 runner, the stage bodies, CLI11 or SQLite. Formats (io) and the run database (db) include no
-stage runner or stage body; the stage runner (app) includes no stage body.
+stage runner or stage body, and db nothing but core (no algorithm, format, Eigen or OctoMap);
+the stage runner (app) includes no stage body.
 
   check_layers.py SOURCE_DIR LINKS_DIR   check the tree; LINKS_DIR holds one file per library
                                          target, TARGET.txt, with its direct link libraries
@@ -24,11 +25,14 @@ ALGORITHMS = ["core", "world", "render", "sensor", "segmentation", "cloud", "map
 ABOVE_ALGORITHMS = ["io", "db", "app", "stages", "report", "audit", "import"]
 # module -> the pipeline modules its files must not include
 FORBIDDEN_INCLUDES = {m: ABOVE_ALGORITHMS for m in ALGORITHMS}
+# The run database depends on core alone: its stores take and return plain structs of their own.
 FORBIDDEN_INCLUDES.update({"io": ["db", "app", "stages", "report", "audit", "import"],
-                           "db": ["app", "stages", "report", "audit", "import"],
+                           "db": ["io", "app", "stages", "report", "audit", "import"]
+                                 + [m for m in ALGORITHMS if m != "core"],
                            "app": ["stages", "report", "audit", "import"]})
 FORBIDDEN_SYSTEM = {m: [r"CLI/", r"sqlite3\.h"] for m in ALGORITHMS}
 FORBIDDEN_SYSTEM["io"] = [r"CLI/", r"sqlite3\.h"]
+FORBIDDEN_SYSTEM["db"] = [r"CLI/", r"Eigen/", r"octomap/", r"opencv2/"]
 # targets of the algorithm modules -> targets they must not reach through links
 FORBIDDEN_LINKS = ["semexp_io", "semexp_db", "semexp_app", "semexp_report", "semexp_audit",
                    "semexp_import", "CLI11::CLI11", "SQLite::SQLite3", "sqlite3"]
