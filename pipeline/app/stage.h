@@ -9,6 +9,7 @@
 #include "pipeline/core/progress.h"
 #include "pipeline/db/database.h"
 #include "pipeline/db/stage_run.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::app {
 
@@ -47,7 +48,7 @@ struct StageContext {
 struct WorkDir {
   std::string flag = "--run";
   std::string help = "Run directory (created if missing)";
-  std::string db_file = "run.db";
+  std::string db_file = io::RunLayout::kDbFile;
 };
 
 class Stage {

@@ -10,6 +10,7 @@
 #include "pipeline/db/frames.h"
 #include "pipeline/db/stage_runs.h"
 #include "pipeline/db/voxel_updates.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::audit {
 
@@ -27,9 +28,10 @@ std::map<int64_t, std::string> FuseModes(db::Database& database) {
 }
 
 RunHistory RunHistory::Open(db::Database& database, const fs::path& run_dir) {
-  const std::string db_file = (run_dir / "run.db").string();
+  const io::RunLayout run(run_dir);
+  const std::string db_file = run.db().string();
   if (!app::RecordedOptionsJson(database, "fuse")) {
-    const bool clouds = fs::is_directory(run_dir / "clouds");
+    const bool clouds = fs::is_directory(run.clouds());
     throw Error(db_file, "voxel_updates",
                 std::string("no voxel history: the run was never fused (run ") +
                     (clouds ? "semexp-fuse" : "semexp-segment, semexp-annotate, then semexp-fuse") +
@@ -43,7 +45,7 @@ RunHistory RunHistory::Open(db::Database& database, const fs::path& run_dir) {
           "empty: the last semexp-fuse recorded no labelled voxel (its clouds carry no labels: "
           "run semexp-segment with a backend other than none, then semexp-annotate and "
           "semexp-fuse)");
-  io::Flight flight = io::ReadFlight(run_dir / "flight");
+  io::Flight flight = io::ReadFlight(run.flight());
   LabelSet labels = LabelSet::LoadNamed(flight.label_set);
   return {database, run_dir, fuse.integrator.resolution, std::move(labels), std::move(flight)};
 }

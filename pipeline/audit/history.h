@@ -11,6 +11,7 @@
 #include "pipeline/core/labels.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/stages/fuse.h"
 
 namespace semexp::audit {
@@ -32,7 +33,7 @@ class RunHistory {
 
   db::Database& db() const { return *db_; }
   const fs::path& run_dir() const { return run_dir_; }
-  std::string db_file() const { return (run_dir_ / "run.db").string(); }
+  std::string db_file() const { return io::RunLayout(run_dir_).db().string(); }
   const MapGrid& grid() const { return grid_; }
   const LabelSet& labels() const { return labels_; }
   const io::Flight& flight() const { return flight_; }

@@ -46,10 +46,10 @@ ObjectReport BuildObjectReport(const RunHistory& history, const world::World& wo
       }
     }
 
-    key_updates.Read({static_cast<int>(truth.grid.Key(i, 0)),
-                      static_cast<int>(truth.grid.Key(i, 1)),
-                      static_cast<int>(truth.grid.Key(i, 2))},
-                     rows);
+    key_updates.Read(
+        {static_cast<int>(truth.grid.Key(i, 0)), static_cast<int>(truth.grid.Key(i, 1)),
+         static_cast<int>(truth.grid.Key(i, 2))},
+        rows);
     std::optional<int> last;
     double last_confidence = 0;
     int last_visits = 0;

@@ -1,6 +1,7 @@
 #include "pipeline/audit/truth.h"
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/metrics/ground_truth.h"
 
 namespace semexp::audit {
@@ -9,7 +10,7 @@ std::unique_ptr<world::World> LoadRunWorld(const std::string& option,
                                            const std::filesystem::path& run_dir,
                                            const std::string& label_set) {
   const std::filesystem::path path =
-      option.empty() ? run_dir / "world.json" : std::filesystem::path(option);
+      option.empty() ? io::RunLayout(run_dir).world() : std::filesystem::path(option);
   if (option.empty() && !std::filesystem::exists(path)) return nullptr;
   auto world = std::make_unique<world::World>(world::LoadWorld(path));
   Require(world->label_set == label_set, path.string(), "label_set",

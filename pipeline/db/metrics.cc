@@ -97,8 +97,8 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
 
 MetricsTables ReadMetrics(Database& db) {
   MetricsTables t;
-  auto o = db.Prepare(
-      "SELECT id, name, class_id, class_name, surface_voxels FROM objects ORDER BY id");
+  auto o =
+      db.Prepare("SELECT id, name, class_id, class_name, surface_voxels FROM objects ORDER BY id");
   while (o.Step()) {
     t.objects.push_back(
         {o.Int64(0), o.Text(1), static_cast<int>(o.Int64(2)), o.Text(3), o.Int64(4)});

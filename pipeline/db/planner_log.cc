@@ -17,8 +17,8 @@ void ReplacePlannerLog(Database& db, int64_t stage_run_id,
     iteration.Run(r.iteration, stage_run_id, r.flown.x, r.flown.y, r.flown.z, r.flown.yaw, r.gain,
                   r.tree_size, r.plan_seconds, r.path_length, r.utility, r.termination_reason);
     for (const CandidateRow& c : p.candidates) {
-      candidate.Run(r.iteration, c.node, c.parent, c.view.x, c.view.y, c.view.z, c.view.yaw,
-                    c.gain, c.branch_gain, c.chosen ? 1 : 0, stage_run_id);
+      candidate.Run(r.iteration, c.node, c.parent, c.view.x, c.view.y, c.view.z, c.view.yaw, c.gain,
+                    c.branch_gain, c.chosen ? 1 : 0, stage_run_id);
     }
   }
   tx.Commit();

@@ -24,10 +24,10 @@ struct ViewRow {
 
 // One row of iterations.
 struct IterationRow {
-  int iteration = 0;     // 1-based
-  ViewRow flown;         // the view flown to
-  double gain = 0;       // the best branch's gain
-  int tree_size = 0;     // nodes in the random tree
+  int iteration = 0;  // 1-based
+  ViewRow flown;      // the view flown to
+  double gain = 0;    // the best branch's gain
+  int tree_size = 0;  // nodes in the random tree
   double plan_seconds = 0;
   double path_length = 0;
   std::string utility;
@@ -65,7 +65,8 @@ struct CandidateScoreRow {
 
 // Replaces the planner log (iterations and, by cascade, candidates and candidate_scores) by `log`,
 // attributed to `stage_run_id`, in one transaction (a savepoint inside the caller's).
-void ReplacePlannerLog(Database& db, int64_t stage_run_id, const std::vector<PlannedIteration>& log);
+void ReplacePlannerLog(Database& db, int64_t stage_run_id,
+                       const std::vector<PlannedIteration>& log);
 
 // Sets the termination reason of `iteration` (no-op when it has no row).
 void SetTerminationReason(Database& db, int iteration, const std::string& reason);

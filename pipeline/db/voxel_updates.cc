@@ -35,8 +35,8 @@ std::optional<double> OptionalDouble(const Statement& q, int col) {
 
 }  // namespace
 
-void InsertVoxelUpdates(Database& db, int64_t stage_run_id, const std::string& frame,
-                        int iteration, std::span<const VoxelUpdateRow> updates) {
+void InsertVoxelUpdates(Database& db, int64_t stage_run_id, const std::string& frame, int iteration,
+                        std::span<const VoxelUpdateRow> updates) {
   Transaction tx(db);
   auto insert = db.Prepare(
       "INSERT INTO voxel_updates (stage_run_id, frame, iteration, key_x, key_y, key_z,"
@@ -118,8 +118,8 @@ void ScanFusedClasses(Database& db, const std::function<void(const FusedClassRow
 
 void ScanUpdateKeys(Database& db, const std::function<void(const UpdateKey&)>& key) {
   // The index holds the keys in order: a covering scan that skips repeated keys cheaply.
-  auto q = db.Prepare(
-      "SELECT key_x, key_y, key_z FROM voxel_updates INDEXED BY voxel_updates_by_key");
+  auto q =
+      db.Prepare("SELECT key_x, key_y, key_z FROM voxel_updates INDEXED BY voxel_updates_by_key");
   std::optional<UpdateKey> last;
   while (q.Step()) {
     const UpdateKey k{static_cast<int>(q.Int64(0)), static_cast<int>(q.Int64(1)),

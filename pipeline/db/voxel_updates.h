@@ -38,8 +38,8 @@ struct VoxelUpdateRow {
 
 // Appends one frame's updates, in the order given, attributed to `stage_run_id`, in one
 // transaction.
-void InsertVoxelUpdates(Database& db, int64_t stage_run_id, const std::string& frame,
-                        int iteration, std::span<const VoxelUpdateRow> updates);
+void InsertVoxelUpdates(Database& db, int64_t stage_run_id, const std::string& frame, int iteration,
+                        std::span<const VoxelUpdateRow> updates);
 
 // Removes the rows of one fuse run (a failed fuse's partial history).
 void DeleteVoxelUpdatesOf(Database& db, int64_t stage_run_id);

@@ -7,6 +7,7 @@
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/io/image_io.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::import {
 namespace {
@@ -38,7 +39,10 @@ bool IsPng8Rgb(const fs::path& path) { return PngFormat(path, 8, 2); }
 bool IsPng16Gray(const fs::path& path) { return PngFormat(path, 16, 0); }
 
 FlightImport::FlightImport(app::StageContext& ctx, const PinholeCamera& camera)
-    : ctx_(ctx), camera_(camera), staging_(ctx.run_dir / "flight"), writer_(staging_.path(), [&] {
+    : ctx_(ctx),
+      camera_(camera),
+      staging_(io::RunLayout(ctx.run_dir).flight()),
+      writer_(staging_.path(), [&] {
         io::Flight header;
         header.camera = camera;
         return header;
@@ -72,7 +76,7 @@ void FlightImport::Commit() {
   writer_.Finish();
   io::ReadFlight(staging_.path());  // what every later stage will check, before publishing
   staging_.Commit();
-  const fs::path flight_dir = ctx_.run_dir / "flight";
+  const fs::path flight_dir = io::RunLayout(ctx_.run_dir).flight();
   app::RecordFrames(*ctx_.db, ctx_.run->id(), io::ReadFlight(flight_dir));
   ctx_.run->AddOutputsUnder(flight_dir);
   ctx_.Log("wrote " + std::to_string(frames_) + " frames to " + flight_dir.string());

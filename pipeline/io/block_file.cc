@@ -62,9 +62,7 @@ void BlockReader::Fail(const std::string& what) const {
 }
 
 AtomicFileWriter::AtomicFileWriter(const fs::path& path)
-    : path_(path),
-      tmp_(StagingName(path).string()),
-      buffer_(new char[kBlock]) {
+    : path_(path), tmp_(StagingName(path).string()), buffer_(new char[kBlock]) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) Fail("cannot create file");
 }

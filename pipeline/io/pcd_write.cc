@@ -12,10 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/error.h"
 #include "pipeline/io/block_file.h"
 #include "pipeline/io/pcd.h"
 #include "pipeline/io/pcd_format.h"
-#include "pipeline/core/error.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::io {
 
@@ -196,7 +197,7 @@ void WriteCloud(const fs::path& path, const AnnotatedCloud& cloud, const LabelSe
 }
 
 fs::path CloudPath(const fs::path& run_dir, const std::string& timestamp) {
-  return run_dir / "clouds" / (timestamp + ".pcd");
+  return RunLayout(run_dir).cloud(timestamp);
 }
 
 }  // namespace semexp::io

@@ -98,8 +98,7 @@ const std::string& PlotFont(const std::string& file, const fs::path& cwd) {
 // failed run leaves no partial file in `dir`.
 class WorkDir {
  public:
-  WorkDir(const fs::path& dir, const std::string& name)
-      : path_(StagingName(dir / name)) {
+  WorkDir(const fs::path& dir, const std::string& name) : path_(StagingName(dir / name)) {
     std::error_code ec;
     fs::remove_all(path_, ec);
     fs::create_directory(path_, ec);

@@ -12,6 +12,7 @@
 #include "pipeline/db/stage_runs.h"
 #include "pipeline/db/voxel_updates.h"
 #include "pipeline/io/flight.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::report {
 namespace {
@@ -91,7 +92,8 @@ void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
   Require(!run.iterations.empty(), db_file, "iteration_metrics",
           "empty (run semexp-metrics first)");
 
-  const LabelSet labels = LabelSet::LoadNamed(io::ReadFlight(run.dir / "flight").label_set);
+  const LabelSet labels =
+      LabelSet::LoadNamed(io::ReadFlight(io::RunLayout(run.dir).flight()).label_set);
   ReadFlips(db, labels, run);
   const int first = run.iterations.front().iteration;
   for (const db::ClassMetricsRow& c : db::ReadClassMetrics(db)) {
@@ -117,20 +119,23 @@ void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
 
 void ReadFingerprints(db::Database& db, RunData& run) {
   // The newest recorded hash of each file that identifies the run.
-  for (const char* path : {"world.json", "flight/flight.yaml", "flight/groundtruth.txt",
-                           "map/map.ot", "metrics/iterations.csv"}) {
+  const io::RunLayout relative{fs::path()};
+  for (const fs::path& file :
+       {relative.world(), relative.flight_yaml(), relative.flight() / "groundtruth.txt",
+        relative.map().map_ot(), relative.metrics().iterations_csv()}) {
+    const std::string path = file.generic_string();
     if (const std::optional<std::string> sha256 = db::LastOutputSha256(db, path)) {
       run.fingerprints.push_back({path, *sha256});
     } else if (fs::exists(run.dir / path)) {
       run.fingerprints.push_back({path, Sha256File(run.dir / path)});
     }
   }
-  const fs::path world = run.dir / "world.json";
+  const fs::path world = io::RunLayout(run.dir).world();
   if (fs::exists(world)) {
     run.world_sha256 = Sha256File(world);
     const nlohmann::json w = nlohmann::json::parse(ReadFile(world), nullptr, false);
     run.world_name = w.is_object() ? JsonString(w, "name") : "";
-    if (run.world_name.empty()) run.world_name = "world.json";
+    if (run.world_name.empty()) run.world_name = world.filename().string();
   }
 }
 
@@ -185,7 +190,8 @@ std::string RunData::Slug() const {
 RunData LoadRunData(const fs::path& run_dir, const ConfigurationReader& read_configuration) {
   RunData run;
   run.dir = run_dir;
-  const fs::path db_path = run_dir / "run.db";
+  const io::RunLayout layout(run_dir);
+  const fs::path db_path = layout.db();
   Require(fs::is_regular_file(db_path), db_path.string(), "",
           "not found (not a run directory: run semexp-explore, -simulate or -import first)");
   db::Database db = db::Database::Open(db_path);
@@ -193,7 +199,7 @@ RunData LoadRunData(const fs::path& run_dir, const ConfigurationReader& read_con
   ApplyConfiguration(read_configuration(db, run_dir), run);
   ReadMetrics(db, db_path.string(), run);
   ReadFingerprints(db, run);
-  const fs::path figures = run_dir / "figures";
+  const fs::path figures = layout.figures().dir();
   if (fs::is_directory(figures)) {
     for (const auto& entry : fs::directory_iterator(figures)) {
       if (entry.path().extension() == ".png") run.map_figures.push_back(entry.path());

@@ -8,6 +8,7 @@
 #include "pipeline/core/fs.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/io/flight.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/io/segmentation_io.h"
 
 namespace semexp::stages {
@@ -43,8 +44,9 @@ void CheckClasses(const ImageU8& image, const fs::path& path, const LabelSet& la
 }  // namespace
 
 void RunAnnotate(const AnnotateOptions& options, app::StageContext& ctx) {
-  const fs::path flight_dir = ctx.run_dir / "flight";
-  const fs::path seg_dir = ctx.run_dir / "segmentation";
+  const io::RunLayout run(ctx.run_dir);
+  const fs::path flight_dir = run.flight();
+  const fs::path seg_dir = run.segmentation();
   const io::Flight flight = io::ReadFlight(flight_dir);
   Require(fs::is_directory(seg_dir), seg_dir.string(), "", "not found (run semexp-segment first)");
   const io::SegmentationInfo info = io::ReadInfo(seg_dir);
@@ -61,7 +63,7 @@ void RunAnnotate(const AnnotateOptions& options, app::StageContext& ctx) {
   ctx.run->AddInputsUnder(seg_dir);
 
   const PinholeCamera& camera = flight.camera;
-  StagingDir staging(ctx.run_dir / "clouds");
+  StagingDir staging(run.clouds());
   Progress progress("annotate", flight.frames.size(), ctx.progress);
   io::CloudWriter writer(labels, options.Data());
   size_t points = 0;
@@ -86,7 +88,7 @@ void RunAnnotate(const AnnotateOptions& options, app::StageContext& ctx) {
   progress.Done();
   staging.Commit();
 
-  const fs::path clouds_dir = ctx.run_dir / "clouds";
+  const fs::path clouds_dir = run.clouds();
   ctx.run->AddOutputsUnder(clouds_dir);
   // The segmentation is an intermediate once the clouds are published (a rerun of annotate
   // re-makes it with semexp-segment first).

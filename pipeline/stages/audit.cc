@@ -7,6 +7,7 @@
 
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::stages {
 
@@ -150,7 +151,7 @@ AuditCommands::AuditCommands(CLI::App& cli) {
 }
 
 void AuditCommands::Check(const std::string& run_dir) {
-  const std::filesystem::path db = std::filesystem::path(run_dir) / "run.db";
+  const std::filesystem::path db = io::RunLayout(run_dir).db();
   if (!std::filesystem::is_regular_file(db)) {
     throw UsageError("--run", db.string() + " not found: not a run directory");
   }

@@ -3,11 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/app/stage.h"
-#include "pipeline/stages/audit.h"
 #include "pipeline/audit/history.h"
 #include "pipeline/audit/object.h"
 #include "pipeline/audit/truth.h"
 #include "pipeline/core/error.h"
+#include "pipeline/io/run_layout.h"
+#include "pipeline/stages/audit.h"
 
 namespace semexp::stages {
 
@@ -175,7 +176,7 @@ std::string RunObject(const ObjectOptions& options, app::StageContext& ctx) {
   const std::unique_ptr<world::World> world =
       LoadRunWorld(options.world, ctx.run_dir, h.labels().name());
   if (!world) {
-    throw Error((ctx.run_dir / "world.json").string(), "",
+    throw Error(io::RunLayout(ctx.run_dir).world().string(), "",
                 "not found: object needs the run's ground truth (give --world)");
   }
   const ObjectSelection selection = Select(options, h, *world);

@@ -4,12 +4,13 @@
 #include <set>
 
 #include "pipeline/app/stage.h"
-#include "pipeline/stages/audit.h"
 #include "pipeline/audit/history.h"
 #include "pipeline/audit/history_plot.h"
 #include "pipeline/audit/truth.h"
 #include "pipeline/audit/voxel.h"
 #include "pipeline/core/error.h"
+#include "pipeline/io/run_layout.h"
+#include "pipeline/stages/audit.h"
 
 namespace semexp::stages {
 
@@ -248,7 +249,7 @@ std::string RunVoxel(const VoxelOptions& options, app::StageContext& ctx) {
     ctx.run->AddArtifact(db::Role::kIn, world->file);
   }
   const VoxelTruth* t = truth ? &*truth : nullptr;
-  const std::string hint = "no " + (ctx.run_dir / "world.json").string() + "; give --world";
+  const std::string hint = "no " + io::RunLayout(ctx.run_dir).world().string() + "; give --world";
 
   if (!options.plot.empty()) WriteHistoryPlot(h, options, key, history, ctx);
   switch (options.output) {

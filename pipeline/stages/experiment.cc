@@ -10,6 +10,7 @@
 #include "pipeline/app/cli.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::stages {
 
@@ -268,12 +269,13 @@ namespace {
 // The intermediate a stage reads, and the stage that makes it: annotate and fuse may remove their
 // inputs once consumed (--keep-segmentation false, --keep-clouds false).
 struct Intermediate {
-  const char* dir;       // below the run directory
-  const char* producer;  // the stage that writes it
+  fs::path (io::RunLayout::*dir)() const;  // where in the run directory
+  const char* producer;                    // the stage that writes it
 };
 const std::map<std::string, Intermediate>& Intermediates() {
   static const std::map<std::string, Intermediate> kInputs = {
-      {"annotate", {"segmentation", "segment"}}, {"fuse", {"clouds", "annotate"}}};
+      {"annotate", {&io::RunLayout::segmentation, "segment"}},
+      {"fuse", {&io::RunLayout::clouds, "annotate"}}};
   return kInputs;
 }
 
@@ -285,8 +287,8 @@ std::string WithInput(const ExperimentRun& run, const StageCommand& cmd, const f
   if (input != Intermediates().end()) {
     for (const StageCommand& producer : run.stages) {
       if (producer.stage != input->second.producer) continue;
-      line = "{ test -d " + (run.dir / input->second.dir).string() + " || { " +
-             WithInput(run, producer, bin) + "; }; } && ";
+      const fs::path dir = (io::RunLayout(run.dir).*input->second.dir)();
+      line = "{ test -d " + dir.string() + " || { " + WithInput(run, producer, bin) + "; }; } && ";
     }
   }
   return line + CommandLine(bin, cmd);

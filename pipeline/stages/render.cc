@@ -13,9 +13,10 @@
 #include "pipeline/io/flight.h"
 #include "pipeline/io/image_io.h"
 #include "pipeline/io/map_io.h"
-#include "pipeline/stages/render_plots.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/render/scene.h"
 #include "pipeline/render/view.h"
+#include "pipeline/stages/render_plots.h"
 
 namespace semexp::stages {
 
@@ -50,23 +51,17 @@ Bounds OccupiedBounds(const map::SemanticOcTree& tree) {
   return b;
 }
 
-std::vector<Figure> ListFigures(const fs::path& map_dir, int last_iteration) {
-  std::vector<Figure> figures = {{map_dir / "map.ot", last_iteration, "map.png"}};
-  const fs::path snapshots = map_dir / "snapshots";
+std::vector<Figure> ListFigures(const io::MapLayout& map, int last_iteration) {
+  std::vector<Figure> figures = {{map.map_ot(), last_iteration, "map.png"}};
+  const fs::path snapshots = map.snapshots();
   if (!fs::is_directory(snapshots)) return figures;
   std::vector<Figure> found;
   for (const auto& entry : fs::directory_iterator(snapshots)) {
     const std::string name = entry.path().filename().string();
-    // iter_NNNN.ot
-    if (name.size() != 12 || name.rfind("iter_", 0) != 0 || entry.path().extension() != ".ot") {
-      continue;
-    }
-    const std::string digits = name.substr(5, 4);
-    if (!std::all_of(digits.begin(), digits.end(),
-                     [](char ch) { return ch >= '0' && ch <= '9'; })) {
-      continue;
-    }
-    found.push_back({entry.path(), std::stoi(digits), "snapshot_" + name.substr(0, 9) + ".png"});
+    const std::optional<int> iteration = io::MapLayout::SnapshotIteration(name);
+    if (!iteration) continue;
+    // iter_NNNN.ot → snapshot_iter_NNNN.png
+    found.push_back({entry.path(), *iteration, "snapshot_" + name.substr(0, 9) + ".png"});
   }
   std::sort(found.begin(), found.end(),
             [](const Figure& a, const Figure& b) { return a.png < b.png; });
@@ -93,18 +88,18 @@ void RenderOptions::Check() const {
 
 void RunRender(const RenderOptions& options, app::StageContext& ctx) {
   options.Check();
-  const fs::path map_dir = ctx.run_dir / "map";
-  const fs::path map_path = map_dir / "map.ot";
+  const io::RunLayout run(ctx.run_dir);
+  const fs::path map_path = run.map().map_ot();
   Require(fs::is_regular_file(map_path), map_path.string(), "",
           "cannot open map (run semexp-fuse first)");
-  const io::Flight flight = io::ReadFlight(ctx.run_dir / "flight");
+  const io::Flight flight = io::ReadFlight(run.flight());
   const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
   const int last_iteration = flight.frames.empty() ? 0 : flight.frames.back().iteration;
-  std::vector<Figure> figures = ListFigures(map_dir, last_iteration);
+  std::vector<Figure> figures = ListFigures(run.map(), last_iteration);
   if (!options.snapshots) figures.resize(1);
   // Read before rendering, so a run without metrics fails at once.
   std::optional<RunMetrics> metrics;
-  if (options.plots) metrics = ReadRunMetrics(*ctx.db, ctx.run_dir / "run.db");
+  if (options.plots) metrics = ReadRunMetrics(*ctx.db, run.db());
 
   // One camera for every figure: the final map and the whole path, so snapshots
   // compare.
@@ -121,7 +116,7 @@ void RunRender(const RenderOptions& options, app::StageContext& ctx) {
   }
   const FigureView view = FrameBox(options.view, bounds, options.width, options.height);
 
-  StagingDir staging(ctx.run_dir / "figures");
+  StagingDir staging(run.figures().dir());
   Renderer renderer(options.width, options.height);
   Progress progress("render", figures.size(), ctx.progress);
   for (const Figure& figure : figures) {
@@ -153,7 +148,7 @@ void RunRender(const RenderOptions& options, app::StageContext& ctx) {
     plots = RunPlots(*metrics, labels, RunName(ctx.run_dir));
     for (const plot::Plot& p : plots) {
       try {
-        plot::WritePlot(staging.path() / "plots", p);
+        plot::WritePlot(io::FiguresLayout(staging.path()).plots(), p);
       } catch (const Error& e) {
         // Name the file where it would have been published, not the staging directory.
         std::string file = e.file();
@@ -166,10 +161,10 @@ void RunRender(const RenderOptions& options, app::StageContext& ctx) {
     }
   }
   staging.Commit();
-  ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "flight" / "flight.yaml");
-  ctx.run->AddOutputsUnder(ctx.run_dir / "figures");
+  ctx.run->AddArtifact(db::Role::kIn, run.flight_yaml());
+  ctx.run->AddOutputsUnder(run.figures().dir());
   ctx.Log("rendered " + std::to_string(figures.size()) + " figures and " +
-          std::to_string(plots.size()) + " plots into " + (ctx.run_dir / "figures").string());
+          std::to_string(plots.size()) + " plots into " + run.figures().dir().string());
 }
 
 }  // namespace semexp::stages

@@ -144,7 +144,8 @@ RunMetrics ReadRunMetrics(db::Database& database, const fs::path& db_path) {
   Require(!m.iteration.empty(), db_path.string(), "iteration_metrics",
           "empty (run semexp-metrics first)");
 
-  for (const db::ClassMetricsRow& c : db::ReadClassMetrics(database, db::ClassRows::kEverOccupied)) {
+  for (const db::ClassMetricsRow& c :
+       db::ReadClassMetrics(database, db::ClassRows::kEverOccupied)) {
     const auto found = index.find(c.iteration);
     if (found == index.end()) continue;  // cannot happen: class_metrics references iterations
     auto [voxels, added] = m.class_voxels.try_emplace(c.class_id);

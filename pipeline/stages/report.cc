@@ -11,6 +11,7 @@
 #include "pipeline/core/fs.h"
 #include "pipeline/core/paths.h"
 #include "pipeline/core/progress.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/report/figures.h"
 #include "pipeline/report/html.h"
 #include "pipeline/report/table4.h"
@@ -139,7 +140,7 @@ void CheckWorlds(const std::vector<RunData>& runs, bool force) {
   for (const RunData& r : runs) {
     if (r.world_sha256 == runs.front().world_sha256) continue;
     if (force) return;
-    throw Error((r.dir / "world.json").string(), "sha256",
+    throw Error(io::RunLayout(r.dir).world().string(), "sha256",
                 "run is of a different world (" + (r.world_name.empty() ? "none" : r.world_name) +
                     ") than " + runs.front().dir.string() + " (" +
                     (runs.front().world_name.empty() ? "none" : runs.front().world_name) +
@@ -220,8 +221,9 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
   }
 
   for (const RunData& r : runs) {
-    for (const char* f : {"run.db", "metrics/iterations.csv"}) {
-      if (fs::exists(r.dir / f)) ctx.run->AddArtifact(db::Role::kIn, r.dir / f);
+    const io::RunLayout run(r.dir);
+    for (const fs::path& f : {run.db(), run.metrics().iterations_csv()}) {
+      if (fs::exists(f)) ctx.run->AddArtifact(db::Role::kIn, f);
     }
   }
   figures.Commit();
@@ -230,7 +232,7 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
   WriteFileAtomic(ctx.run_dir / "table4.csv", Table4Csv(page.table));
   WriteFileAtomic(ctx.run_dir / "label_stability.csv", LabelStabilityCsv(page.runs));
   WriteFileAtomic(ctx.run_dir / "index.html", RenderIndex(page));
-  for (const auto& entry : fs::recursive_directory_iterator(ctx.run_dir / "figures")) {
+  for (const auto& entry : fs::recursive_directory_iterator(figures.target())) {
     if (entry.is_regular_file()) ctx.run->AddArtifact(db::Role::kOut, entry.path());
   }
   for (const char* f :

@@ -4,12 +4,13 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::stages {
 namespace {
 
 fs::path ExistingLog(const fs::path& run_dir) {
-  const fs::path path = run_dir / "map" / "changes.log";
+  const fs::path path = io::RunLayout(run_dir).map().changes_log();
   Require(fs::is_regular_file(path), path.string(), "",
           "not found (run semexp-fuse first: later stages read their map states from it)");
   return path;

@@ -12,6 +12,7 @@
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/io/precomputed_segmentation.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/io/segmentation_io.h"
 #include "pipeline/segmentation/synthetic.h"
 
@@ -149,7 +150,7 @@ void SegmentOptions::Check() const {
 }
 
 void RunSegment(const SegmentOptions& o, app::StageContext& ctx) {
-  const fs::path flight_dir = ctx.run_dir / "flight";
+  const fs::path flight_dir = io::RunLayout(ctx.run_dir).flight();
   const io::Flight flight = io::ReadFlight(flight_dir);
   const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
   std::vector<fs::path> read = {flight_dir / "flight.yaml", flight_dir / "depth.txt",
@@ -158,7 +159,7 @@ void RunSegment(const SegmentOptions& o, app::StageContext& ctx) {
   if (flight.has_iterations) read.push_back(flight_dir / "iterations.txt");
   const std::unique_ptr<FrameBackend> backend = MakeBackend(o, ctx, flight, labels, read);
 
-  const fs::path seg_dir = ctx.run_dir / "segmentation";
+  const fs::path seg_dir = io::RunLayout(ctx.run_dir).segmentation();
   StagingDir staging(seg_dir);
   io::SegmentationInfo info;
   info.backend = o.backend;

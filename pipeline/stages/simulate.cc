@@ -10,6 +10,7 @@
 #include "pipeline/core/progress.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/io/trajectory.h"
 #include "pipeline/render/renderer.h"
 #include "pipeline/sensor/sensor_frame.h"
@@ -58,7 +59,7 @@ void RunSimulate(const SimulateOptions& options, app::StageContext& ctx) {
   render::Renderer renderer(camera.width, camera.height);
   renderer.SetScene(world::Triangulate(world, options.segments));
 
-  StagingDir staging(ctx.run_dir / "flight");
+  StagingDir staging(io::RunLayout(ctx.run_dir).flight());
   io::Flight header;
   header.camera = camera;
   header.label_set = world.label_set;
@@ -83,7 +84,7 @@ void RunSimulate(const SimulateOptions& options, app::StageContext& ctx) {
   progress.Done();
   staging.Commit();
 
-  const fs::path flight_dir = ctx.run_dir / "flight";
+  const fs::path flight_dir = io::RunLayout(ctx.run_dir).flight();
   app::RecordFrames(*ctx.db, ctx.run->id(), io::ReadFlight(flight_dir));
   ctx.run->AddOutputsUnder(flight_dir);
   ctx.Log("wrote " + std::to_string(frames.size()) + " frames to " + flight_dir.string());

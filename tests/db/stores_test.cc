@@ -168,8 +168,7 @@ TEST_F(StoreTest, PlannerLogRoundTripAndReplacementCascades) {
                                            {1, 1, "volumetric", 3, 4, true}};
   ReplaceCandidateScores(db(), replay, scores);
   // The later row of one (iteration, node, utility) replaces the earlier.
-  EXPECT_EQ(ReadCandidateScores(db()),
-            (std::vector<CandidateScoreRow>{scores[1], scores[2]}));
+  EXPECT_EQ(ReadCandidateScores(db()), (std::vector<CandidateScoreRow>{scores[1], scores[2]}));
   ReplaceCandidateScores(db(), replay, {scores[0]});
   EXPECT_EQ(ReadCandidateScores(db()), (std::vector<CandidateScoreRow>{scores[0]}));
 
@@ -257,8 +256,8 @@ MetricsTables Tables(int iterations) {
   MetricsTables t;
   t.objects = {{1, "chair_1", 19, "chair", 40}, {2, "person_1", 12, "person", 25}};
   for (int i = 0; i < iterations; ++i) {
-    t.iterations.push_back({i, 0.1 * i, 0.2 * i, 10, 2, 3, 4, 5,
-                            i == 0 ? std::nullopt : std::optional<double>(0.5)});
+    t.iterations.push_back(
+        {i, 0.1 * i, 0.2 * i, 10, 2, 3, 4, 5, i == 0 ? std::nullopt : std::optional<double>(0.5)});
     t.classes.push_back({i, 12, i, std::nullopt});
     t.classes.push_back({i, 19, 0, 0.25});
     t.object_rows.push_back({i, 1, 40, i, i > 0, false});

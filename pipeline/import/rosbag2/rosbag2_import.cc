@@ -15,6 +15,7 @@
 #include "pipeline/import/rosbag2/messages.h"
 #include "pipeline/import/rosbag2/tf.h"
 #include "pipeline/io/flight.h"
+#include "pipeline/io/run_layout.h"
 
 namespace semexp::import {
 
@@ -342,7 +343,7 @@ void ImportRosbag2(const Rosbag2Options& options, app::StageContext& ctx) {
               (use_tf ? " (TF: " + tf.Describe() + ")" : ""));
 
   // Pass 2: decode the paired images and write frames in stamp order.
-  StagingDir staging(ctx.run_dir / "flight");
+  StagingDir staging(io::RunLayout(ctx.run_dir).flight());
   io::Flight header;
   header.camera = camera;
   io::FlightWriter writer(staging.path(), header);
@@ -378,7 +379,7 @@ void ImportRosbag2(const Rosbag2Options& options, app::StageContext& ctx) {
   writer.Finish();
   staging.Commit();
 
-  const fs::path flight_dir = ctx.run_dir / "flight";
+  const fs::path flight_dir = io::RunLayout(ctx.run_dir).flight();
   app::RecordFrames(*ctx.db, ctx.run->id(), io::ReadFlight(flight_dir));
   if (!bag.metadata_file().empty()) ctx.run->AddArtifact(db::Role::kIn, bag.metadata_file());
   for (const fs::path& file : bag.files()) ctx.run->AddArtifact(db::Role::kIn, file);
