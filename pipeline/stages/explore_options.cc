@@ -8,6 +8,7 @@
 #include "pipeline/app/recorded.h"
 #include "pipeline/core/error.h"
 #include "pipeline/db/database.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/stages/map_choices.h"
 
 namespace semexp::stages {
@@ -93,19 +94,21 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
                  "Threads for fusion and gain evaluation (results identical for any count)");
 }
 
-ExploreOptions RecordedExploreOptions(db::Database& database, const std::filesystem::path& run_dir) {
-  const std::optional<app::RecordedOptions> recorded = app::RecordedOptionsJson(database, "explore");
-  Require(recorded.has_value(), (run_dir / "run.db").string(), "stage_runs",
+ExploreOptions RecordedExploreOptions(db::Database& database,
+                                      const std::filesystem::path& run_dir) {
+  const io::RunLayout run(run_dir);
+  const std::optional<app::RecordedOptions> recorded =
+      app::RecordedOptionsJson(database, "explore");
+  Require(recorded.has_value(), run.db().string(), "stage_runs",
           "no successful semexp-explore run recorded (run semexp-explore first)");
   ExploreOptions options;
   CLI::App cli;
   AddExploreOptions(cli, options);
-  app::ParseRecordedOptions(*recorded, cli, run_dir / "run.db", "explore",
-                            {{"world", (run_dir / "world.json").string()}});
+  app::ParseRecordedOptions(*recorded, cli, run.db(), "explore", {{"world", run.world().string()}});
   try {
     options.Check();
   } catch (const UsageError& e) {
-    throw Error((run_dir / "run.db").string(), app::OptionsField(*recorded),
+    throw Error(run.db().string(), app::OptionsField(*recorded),
                 "recorded " + e.field() + ": " + e.message());
   }
   return options;

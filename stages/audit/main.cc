@@ -2,15 +2,16 @@
 #include <iostream>
 
 #include "pipeline/app/stage.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/stages/audit.h"
 
 int main(int argc, char** argv) {
-  semexp::app::Stage stage(
-      "audit",
-      "Answer from RUN/run.db's voxel history why a voxel has its label: "
-      "one voxel's updates, label flips, one object's surface voxels "
-      "(schemas/audit.md).",
-      {"--run", "Run directory (its run.db holds the voxel history)", "run.db"});
+  semexp::app::Stage stage("audit",
+                           "Answer from RUN/run.db's voxel history why a voxel has its label: "
+                           "one voxel's updates, label flips, one object's surface voxels "
+                           "(schemas/audit.md).",
+                           {"--run", "Run directory (its run.db holds the voxel history)",
+                            semexp::io::RunLayout::kDbFile});
   semexp::stages::AuditCommands commands(stage.cli());
   return stage.Main(
       argc, argv, [&] { commands.Check(stage.common().run_dir); },
