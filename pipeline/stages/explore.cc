@@ -19,6 +19,7 @@
 #include "pipeline/core/progress.h"
 #include "pipeline/core/random.h"
 #include "pipeline/db/database.h"
+#include "pipeline/db/planner_log.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/io/pcd.h"
 #include "pipeline/io/trajectory.h"
@@ -57,29 +58,30 @@ struct PlanRecord {
   double path_length = 0;
 };
 
-// Inside the caller's transaction: the planner log is replaced only when the whole run succeeds,
-// so a failed or killed explore leaves the previous log as it was.
-void RecordPlan(db::Database& database, int64_t run_id, const PlanRecord& r,
-                const std::string& utility) {
+// One planning iteration as a planner-log entry of run.db.
+db::PlannedIteration LogEntry(const PlanRecord& r, const std::string& utility) {
   const Plan& plan = r.plan;
-  database
-      .Prepare(
-          "INSERT INTO iterations (iteration, stage_run_id, x, y, z, yaw, gain, tree_size,"
-          " plan_seconds, path_length, utility) VALUES (?,?,?,?,?,?,?,?,?,?,?)")
-      .Run(r.iteration, run_id, r.flown.position_W.x(), r.flown.position_W.y(),
-           r.flown.position_W.z(), r.flown.yaw,
-           plan.nodes[static_cast<size_t>(plan.best)].branch_gain,
-           static_cast<int>(plan.nodes.size()), r.plan_seconds, r.path_length, utility);
-  auto insert = database.Prepare(
-      "INSERT INTO candidates (iteration, node, parent, x, y, z, yaw, gain, branch_gain, chosen,"
-      " stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  db::PlannedIteration entry;
+  db::IterationRow& it = entry.iteration;
+  it.iteration = r.iteration;
+  it.flown = {r.flown.position_W.x(), r.flown.position_W.y(), r.flown.position_W.z(), r.flown.yaw};
+  it.gain = plan.nodes[static_cast<size_t>(plan.best)].branch_gain;
+  it.tree_size = static_cast<int>(plan.nodes.size());
+  it.plan_seconds = r.plan_seconds;
+  it.path_length = r.path_length;
+  it.utility = utility;
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const TreeNode& n = plan.nodes[i];
-    insert.Run(r.iteration, static_cast<int>(i),
-               n.parent < 0 ? std::optional<int>() : std::optional<int>(n.parent),
-               n.view.position_W.x(), n.view.position_W.y(), n.view.position_W.z(), n.view.yaw,
-               n.gain, n.branch_gain, static_cast<int>(i) == plan.best ? 1 : 0, run_id);
+    db::CandidateRow c;
+    c.node = static_cast<int>(i);
+    if (n.parent >= 0) c.parent = n.parent;
+    c.view = {n.view.position_W.x(), n.view.position_W.y(), n.view.position_W.z(), n.view.yaw};
+    c.gain = n.gain;
+    c.branch_gain = n.branch_gain;
+    c.chosen = static_cast<int>(i) == plan.best;
+    entry.candidates.push_back(c);
   }
+  return entry;
 }
 
 }  // namespace
@@ -208,13 +210,13 @@ void RunExplore(ExploreOptions options, app::StageContext& ctx) {
   } tmp_guard{tmp};
   io::WriteSemanticTree(tree, tmp);
   {
+    // The planner log is replaced only when the whole run succeeds, so a failed or killed
+    // explore leaves the previous log as it was.
     db::Transaction tx(*ctx.db);
-    ctx.db->Exec("DELETE FROM iterations");  // a rerun replaces the planner log (cascades)
-    for (const PlanRecord& r : log) RecordPlan(*ctx.db, run_id, r, options.utility);
-    if (last_recorded > 0) {
-      ctx.db->Prepare("UPDATE iterations SET termination_reason = ? WHERE iteration = ?")
-          .Run(reason, last_recorded);
-    }
+    std::vector<db::PlannedIteration> entries;
+    for (const PlanRecord& r : log) entries.push_back(LogEntry(r, options.utility));
+    db::ReplacePlannerLog(*ctx.db, run_id, entries);
+    if (last_recorded > 0) db::SetTerminationReason(*ctx.db, last_recorded, reason);
     app::RecordFrames(*ctx.db, run_id, io::ReadFlight(staging.path()));
     tx.Commit();
   }

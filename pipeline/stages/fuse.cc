@@ -14,6 +14,7 @@
 #include "pipeline/core/labels.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/db/database.h"
+#include "pipeline/db/voxel_updates.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/io/pcd.h"
 #include "pipeline/io/map_io.h"
@@ -32,21 +33,23 @@ std::string SnapshotName(int iteration) {
   return name.data();
 }
 
+// One frame's semantic updates as voxel_updates rows (classes are ids: label - 1).
 void InsertUpdates(db::Database& database, int64_t stage_run_id, const io::FlightFrame& frame,
                    const std::vector<VoxelUpdate>& updates) {
-  db::Transaction tx(database);
-  auto insert = database.Prepare(
-      "INSERT INTO voxel_updates (stage_run_id, frame, iteration, key_x, key_y, key_z,"
-      " observed_class, observed_conf, fused_class, fused_conf, visits, occupancy)"
-      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
+  std::vector<db::VoxelUpdateRow> rows;
+  rows.reserve(updates.size());
   for (const VoxelUpdate& u : updates) {
-    insert.Run(stage_run_id, frame.timestamp, frame.iteration, static_cast<int>(u.key[0]),
-               static_cast<int>(u.key[1]), static_cast<int>(u.key[2]), u.observed_label - 1,
-               static_cast<double>(u.observed_confidence), u.fused_label - 1,
-               static_cast<double>(u.fused_confidence), static_cast<int>(u.visits),
-               static_cast<double>(u.occupancy));
+    db::VoxelUpdateRow row;
+    row.key = {static_cast<int>(u.key[0]), static_cast<int>(u.key[1]), static_cast<int>(u.key[2])};
+    row.observed_class = u.observed_label - 1;
+    row.observed_conf = static_cast<double>(u.observed_confidence);
+    row.fused_class = u.fused_label - 1;
+    row.fused_conf = static_cast<double>(u.fused_confidence);
+    row.visits = static_cast<int>(u.visits);
+    row.occupancy = static_cast<double>(u.occupancy);
+    rows.push_back(row);
   }
-  tx.Commit();
+  db::InsertVoxelUpdates(database, stage_run_id, frame.timestamp, frame.iteration, rows);
 }
 
 }  // namespace
@@ -157,7 +160,7 @@ void RunFuse(FuseOptions options, app::StageContext& ctx) {
     ~HistoryGuard() {
       if (keep) return;
       try {
-        db.Prepare("DELETE FROM voxel_updates WHERE stage_run_id = ?").Run(run_id);
+        db::DeleteVoxelUpdatesOf(db, run_id);
       } catch (...) {  // the stage is failing already; its run row says so
       }
     }
@@ -184,7 +187,7 @@ void RunFuse(FuseOptions options, app::StageContext& ctx) {
   }
   ctx.run->AddOutputsUnder(ctx.run_dir / "map" / "snapshots");
 
-  ctx.db->Prepare("DELETE FROM voxel_updates WHERE stage_run_id != ?").Run(run_id);
+  db::DeleteVoxelUpdatesExcept(*ctx.db, run_id);
   guard.keep = true;
   // The clouds are an intermediate once the map and its log are published (a rerun of fuse
   // re-makes them with semexp-annotate first).

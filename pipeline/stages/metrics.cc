@@ -12,6 +12,7 @@
 #include "pipeline/core/labels.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/db/database.h"
+#include "pipeline/db/metrics.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/map/semantic_octree.h"
 #include "pipeline/stages/run_map_states.h"
@@ -77,53 +78,42 @@ void WriteCsvs(const fs::path& dir, const std::vector<IterationResult>& results,
   WriteFileAtomic(dir / "objects.csv", ob);
 }
 
-void WriteDb(db::Database& database, int64_t run_id, const std::vector<IterationResult>& results,
-             const std::set<int>& classes, const world::World* world, const GroundTruth& gt) {
-  db::Transaction tx(database);
-  database.Exec(
-      "DELETE FROM object_metrics; DELETE FROM class_metrics; DELETE FROM iteration_metrics;"
-      " DELETE FROM objects;");
+// The measured iterations as run.db's metrics tables (written by db::ReplaceMetrics in one
+// transaction).
+db::MetricsTables MetricsRows(const std::vector<IterationResult>& results,
+                              const std::set<int>& classes, const world::World* world,
+                              const GroundTruth& gt) {
+  db::MetricsTables t;
   if (world != nullptr) {
-    auto insert = database.Prepare(
-        "INSERT INTO objects (id, name, class_id, class_name, surface_voxels, stage_run_id)"
-        " VALUES (?,?,?,?,?,?)");
     for (size_t o = 0; o < world->objects.size(); ++o) {
       const world::Object& obj = world->objects[o];
-      insert.Run(obj.instance_id, obj.name, obj.class_id, obj.class_name,
-                 static_cast<int64_t>(gt.object_surface_voxels[o]), run_id);
+      t.objects.push_back({obj.instance_id, obj.name, obj.class_id, obj.class_name,
+                           static_cast<int64_t>(gt.object_surface_voxels[o])});
     }
   }
-  auto it = database.Prepare(
-      "INSERT INTO iteration_metrics (iteration, coverage_bounds, coverage_observable, free,"
-      " occupied_unlabelled, occupied_low_conf, occupied_high_conf, unknown, label_accuracy,"
-      " stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?)");
-  auto cl = database.Prepare(
-      "INSERT INTO class_metrics (iteration, class_id, occupied_voxels, iou, stage_run_id)"
-      " VALUES (?,?,?,?,?)");
-  auto ob = database.Prepare(
-      "INSERT INTO object_metrics (iteration, object_id, surface_voxels, occupied_with_class,"
-      " detected, sufficiently_labelled, stage_run_id) VALUES (?,?,?,?,?,?,?)");
   for (const IterationResult& r : results) {
     const MapMetrics& m = r.metrics;
-    it.Run(r.iteration, r.coverage_bounds, m.coverage_observable,
-           static_cast<int64_t>(m.counts.free), static_cast<int64_t>(m.counts.occupied_unlabelled),
-           static_cast<int64_t>(m.counts.occupied_low_confidence),
-           static_cast<int64_t>(m.counts.occupied_high_confidence),
-           static_cast<int64_t>(m.counts.unknown), m.label_accuracy, run_id);
+    t.iterations.push_back({r.iteration, r.coverage_bounds, m.coverage_observable,
+                            static_cast<int64_t>(m.counts.free),
+                            static_cast<int64_t>(m.counts.occupied_unlabelled),
+                            static_cast<int64_t>(m.counts.occupied_low_confidence),
+                            static_cast<int64_t>(m.counts.occupied_high_confidence),
+                            static_cast<int64_t>(m.counts.unknown), m.label_accuracy});
     for (int c : classes) {
       const auto found = m.classes.find(c);
       const ClassMetrics cm = found == m.classes.end() ? ClassMetrics{} : found->second;
-      cl.Run(r.iteration, c, static_cast<int64_t>(cm.occupied_voxels),
-             world ? cm.iou : std::nullopt, run_id);
+      t.classes.push_back({r.iteration, c, static_cast<int64_t>(cm.occupied_voxels),
+                           world ? cm.iou : std::nullopt});
     }
     for (size_t o = 0; o < m.objects.size(); ++o) {
       const ObjectMetrics& om = m.objects[o];
-      ob.Run(r.iteration, world->objects[o].instance_id, static_cast<int64_t>(om.surface_voxels),
-             static_cast<int64_t>(om.occupied_with_class), om.detected ? 1 : 0,
-             om.sufficiently_labelled ? 1 : 0, run_id);
+      t.object_rows.push_back({r.iteration, world->objects[o].instance_id,
+                               static_cast<int64_t>(om.surface_voxels),
+                               static_cast<int64_t>(om.occupied_with_class), om.detected,
+                               om.sufficiently_labelled});
     }
   }
-  tx.Commit();
+  return t;
 }
 
 // The box coverage is measured over when there is no world: the final map's bounding box.
@@ -212,7 +202,7 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
 
   StagingDir staging(ctx.run_dir / "metrics");
   WriteCsvs(staging.path(), results, classes, world.get(), labels);
-  WriteDb(*ctx.db, ctx.run->id(), results, classes, world.get(), gt);
+  db::ReplaceMetrics(*ctx.db, ctx.run->id(), MetricsRows(results, classes, world.get(), gt));
   staging.Commit();
   for (const char* name : {"iterations.csv", "classes.csv", "objects.csv"}) {
     ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "metrics" / name);

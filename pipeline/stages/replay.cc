@@ -14,6 +14,7 @@
 #include "pipeline/core/progress.h"
 #include "pipeline/core/random.h"
 #include "pipeline/db/database.h"
+#include "pipeline/db/planner_log.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/io/map_log.h"
 #include "pipeline/stages/run_map_states.h"
@@ -47,14 +48,12 @@ struct RecordedIteration {
 
 std::vector<RecordedIteration> RecordedIterations(db::Database& database) {
   std::vector<RecordedIteration> out;
-  auto q = database.Prepare(
-      "SELECT iteration, x, y, z, yaw, tree_size FROM iterations ORDER BY iteration");
-  while (q.Step()) {
+  for (const db::IterationRow& row : db::ReadIterations(database)) {
     RecordedIteration r;
-    r.iteration = static_cast<int>(q.Int64(0));
-    r.view.position_W = {q.Double(1), q.Double(2), q.Double(3)};
-    r.view.yaw = q.Double(4);
-    r.tree_size = static_cast<int>(q.Int64(5));
+    r.iteration = row.iteration;
+    r.view.position_W = {row.flown.x, row.flown.y, row.flown.z};
+    r.view.yaw = row.flown.yaw;
+    r.tree_size = row.tree_size;
     out.push_back(r);
   }
   return out;
@@ -83,15 +82,12 @@ void ScoreCandidates(db::Database& database, int iteration, const Visibility& vi
     std::array<double, kNumUtilities> branch{};
   };
   std::vector<Candidate> nodes;
-  auto q = database.Prepare(
-      "SELECT node, parent, x, y, z, yaw FROM candidates WHERE iteration = ? ORDER BY node");
-  q.BindAll(iteration);
-  while (q.Step()) {
+  for (const db::CandidateRow& row : db::ReadCandidates(database, iteration)) {
     Candidate c;
-    c.node = static_cast<int>(q.Int64(0));
-    c.parent = q.IsNull(1) ? -1 : static_cast<int>(q.Int64(1));
-    c.view.position_W = {q.Double(2), q.Double(3), q.Double(4)};
-    c.view.yaw = q.Double(5);
+    c.node = row.node;
+    c.parent = row.parent.value_or(-1);
+    c.view.position_W = {row.view.x, row.view.y, row.view.z};
+    c.view.yaw = row.view.yaw;
     nodes.push_back(c);
   }
   // Every candidate's gains at once (spread over the visibility's threads), then the branches.
@@ -137,16 +133,13 @@ void ScoreCandidates(db::Database& database, int iteration, const Visibility& vi
 
 // Replaces candidate_scores by `scores` in one transaction.
 void WriteScores(db::Database& database, int64_t run_id, const std::vector<Score>& scores) {
-  db::Transaction tx(database);
-  database.Exec("DELETE FROM candidate_scores");
-  auto insert = database.Prepare(
-      "INSERT OR REPLACE INTO candidate_scores (iteration, node, utility, gain, branch_gain,"
-      " chosen, stage_run_id) VALUES (?,?,?,?,?,?,?)");
-  for (const Score& s : scores) {
-    insert.Run(s.iteration, s.node, std::string(UtilityName(s.utility)), s.gain, s.branch_gain,
-               s.chosen ? 1 : 0, run_id);
+  std::vector<db::CandidateScoreRow> rows;
+  rows.reserve(scores.size());
+  for (const Score& sc : scores) {
+    rows.push_back({sc.iteration, sc.node, std::string(UtilityName(sc.utility)), sc.gain,
+                    sc.branch_gain, sc.chosen});
   }
-  tx.Commit();
+  db::ReplaceCandidateScores(database, run_id, rows);
 }
 
 }  // namespace
