@@ -165,229 +165,279 @@ std::vector<Pair> Associate(const std::vector<int64_t>& rgb, const std::vector<i
   return pairs;
 }
 
-}  // namespace
+// The importer's steps, in order, sharing what each learns of the bag.
+class Rosbag2Import {
+ public:
+  Rosbag2Import(const Rosbag2Options& options, app::StageContext& ctx)
+      : options_(options), ctx_(ctx), bag_(options.bag), bag_file_(bag_.path().string()) {}
 
-void ImportRosbag2(const Rosbag2Options& options, app::StageContext& ctx) {
-  const Bag bag(options.bag);
-  const std::string bag_file = bag.path().string();
+  void Run() {
+    SelectMetadataTopics();
+    ReadFirstPass();
+    SelectImageTopics();
+    MakeCamera();
+    MakeFrames();
+    WriteFlight();
+    Record();
+  }
+
+ private:
+  struct Pending {
+    std::optional<ImageU8> rgb;
+    std::optional<ImageU16> depth;
+  };
 
   // Topics known from the metadata alone.
-  const std::string info_topic = ResolveTopic(
-      bag, options.info_topic, "--info-topic",
-      TopicsWhere(bag, [](const TopicInfo& t) { return t.type == kInfoType; }), kInfoType);
-  const bool use_tf = !options.tf_parent.empty();
-  std::string pose_topic;
-  std::vector<std::string> tf_topics;
-  if (use_tf) {
-    tf_topics = TopicsWhere(bag, [](const TopicInfo& t) { return t.type == kTfType; });
-    Require(!tf_topics.empty(), bag_file, "--tf-parent",
-            "the bag has no tf2_msgs/msg/TFMessage topic; it has: " + bag.TopicList());
-  } else {
-    pose_topic =
-        ResolveTopic(bag, options.pose_topic, "--pose-topic",
-                     TopicsWhere(bag, [](const TopicInfo& t) { return IsPoseType(t.type); }),
-                     "a pose (PoseStamped, PoseWithCovarianceStamped, Odometry)");
-  }
-  const std::vector<std::string> image_topics =
-      TopicsWhere(bag, [](const TopicInfo& t) { return t.type == kImageType; });
-  if (!options.rgb_topic.empty()) {
-    ResolveTopic(bag, options.rgb_topic, "--rgb-topic", image_topics, kImageType);
-  }
-  if (!options.depth_topic.empty()) {
-    ResolveTopic(bag, options.depth_topic, "--depth-topic", image_topics, kImageType);
-  }
-  for (const TopicInfo& topic : bag.topics()) {
-    if ((topic.type == kImageType || topic.type == kInfoType || topic.type == kTfType ||
-         IsPoseType(topic.type)) &&
-        topic.serialization_format != "cdr") {
-      Require(false, bag_file, topic.name,
-              "serialization_format '" + topic.serialization_format + "', expected cdr");
+  void SelectMetadataTopics() {
+    info_topic_ = ResolveTopic(
+        bag_, options_.info_topic, "--info-topic",
+        TopicsWhere(bag_, [](const TopicInfo& t) { return t.type == kInfoType; }), kInfoType);
+    use_tf_ = !options_.tf_parent.empty();
+    if (use_tf_) {
+      const std::vector<std::string> tf_topics =
+          TopicsWhere(bag_, [](const TopicInfo& t) { return t.type == kTfType; });
+      Require(!tf_topics.empty(), bag_file_, "--tf-parent",
+              "the bag has no tf2_msgs/msg/TFMessage topic; it has: " + bag_.TopicList());
+    } else {
+      pose_topic_ =
+          ResolveTopic(bag_, options_.pose_topic, "--pose-topic",
+                       TopicsWhere(bag_, [](const TopicInfo& t) { return IsPoseType(t.type); }),
+                       "a pose (PoseStamped, PoseWithCovarianceStamped, Odometry)");
+    }
+    const std::vector<std::string> image_topics =
+        TopicsWhere(bag_, [](const TopicInfo& t) { return t.type == kImageType; });
+    if (!options_.rgb_topic.empty()) {
+      ResolveTopic(bag_, options_.rgb_topic, "--rgb-topic", image_topics, kImageType);
+    }
+    if (!options_.depth_topic.empty()) {
+      ResolveTopic(bag_, options_.depth_topic, "--depth-topic", image_topics, kImageType);
+    }
+    for (const TopicInfo& topic : bag_.topics()) {
+      if ((topic.type == kImageType || topic.type == kInfoType || topic.type == kTfType ||
+           IsPoseType(topic.type)) &&
+          topic.serialization_format != "cdr") {
+        Require(false, bag_file_, topic.name,
+                "serialization_format '" + topic.serialization_format + "', expected cdr");
+      }
     }
   }
 
   // Pass 1: image stamps and encodings, the camera info, poses or TF.
-  std::map<std::string, ImageTopic> images;
-  std::optional<CameraInfoMsg> info;
-  std::string info_source;
-  std::vector<StampedPose> poses;
-  TfBuffer tf;
-  bag.ForEachMessage([&](const BagMessage& m) {
-    const std::string& topic = m.topic->name;
-    if (m.topic->type == kImageType) {
-      if (!options.rgb_topic.empty() && !options.depth_topic.empty() &&
-          topic != options.rgb_topic && topic != options.depth_topic) {
-        return;
+  void ReadFirstPass() {
+    bag_.ForEachMessage([&](const BagMessage& m) {
+      const std::string& topic = m.topic->name;
+      if (m.topic->type == kImageType) {
+        if (!options_.rgb_topic.empty() && !options_.depth_topic.empty() &&
+            topic != options_.rgb_topic && topic != options_.depth_topic) {
+          return;
+        }
+        const ImageMsg image = DecodeImage(m.data, SourceOf(m));
+        ImageTopic& entry = images_[topic];
+        entry.encodings.insert(image.encoding);
+        entry.sizes.insert({image.width, image.height});
+        entry.stamps.push_back(image.header.stamp_ns);
+      } else if (topic == info_topic_) {
+        if (!info_) {
+          info_ = DecodeCameraInfo(m.data, SourceOf(m));
+          info_source_ = SourceOf(m).file + ": " + SourceOf(m).field;
+        }
+      } else if (topic == pose_topic_) {
+        const PoseMsg pose = DecodePose(m.topic->type, m.data, SourceOf(m));
+        poses_.push_back({static_cast<double>(pose.header.stamp_ns) * 1e-9, pose.T_F_X});
+      } else if (use_tf_ && m.topic->type == kTfType) {
+        const bool is_static = topic.ends_with("tf_static");
+        for (const TransformMsg& t : DecodeTfMessage(m.data, SourceOf(m))) {
+          tf_.Add(t, is_static, SourceOf(m));
+        }
       }
-      const ImageMsg image = DecodeImage(m.data, SourceOf(m));
-      ImageTopic& entry = images[topic];
-      entry.encodings.insert(image.encoding);
-      entry.sizes.insert({image.width, image.height});
-      entry.stamps.push_back(image.header.stamp_ns);
-    } else if (topic == info_topic) {
-      if (!info) {
-        info = DecodeCameraInfo(m.data, SourceOf(m));
-        info_source = SourceOf(m).file + ": " + SourceOf(m).field;
-      }
-    } else if (topic == pose_topic) {
-      const PoseMsg pose = DecodePose(m.topic->type, m.data, SourceOf(m));
-      poses.push_back({static_cast<double>(pose.header.stamp_ns) * 1e-9, pose.T_F_X});
-    } else if (use_tf && m.topic->type == kTfType) {
-      const bool is_static = topic.ends_with("tf_static");
-      for (const TransformMsg& t : DecodeTfMessage(m.data, SourceOf(m))) {
-        tf.Add(t, is_static, SourceOf(m));
-      }
-    }
-  });
+    });
+  }
 
   // Colour and depth topics: by encoding when not given.
-  std::vector<std::string> colour, depth, described;
-  for (const auto& [name, entry] : images) {
-    std::vector<std::string> encodings(entry.encodings.begin(), entry.encodings.end());
-    described.push_back(name + " (" + Join(encodings) + ")");
-    if (entry.encodings.size() != 1) continue;
-    if (IsColorEncoding(*entry.encodings.begin())) colour.push_back(name);
-    if (IsDepthEncoding(*entry.encodings.begin())) depth.push_back(name);
+  void SelectImageTopics() {
+    std::vector<std::string> colour, depth;
+    for (const auto& [name, entry] : images_) {
+      std::vector<std::string> encodings(entry.encodings.begin(), entry.encodings.end());
+      described_.push_back(name + " (" + Join(encodings) + ")");
+      if (entry.encodings.size() != 1) continue;
+      if (IsColorEncoding(*entry.encodings.begin())) colour.push_back(name);
+      if (IsDepthEncoding(*entry.encodings.begin())) depth.push_back(name);
+    }
+    rgb_topic_ = PickImageTopic(options_.rgb_topic, "--rgb-topic", colour, "colour",
+                                "rgb8, bgr8, rgba8, bgra8, mono8");
+    depth_topic_ = PickImageTopic(options_.depth_topic, "--depth-topic", depth, "depth",
+                                  "16UC1, mono16, 32FC1");
+    rgb_entry_ = &images_.at(rgb_topic_);
+    depth_entry_ = &images_.at(depth_topic_);
   }
-  const auto pick = [&](const std::string& given, const std::string& option,
-                        const std::vector<std::string>& found, const std::string& what,
-                        const std::string& expected) {
+
+  std::string PickImageTopic(const std::string& given, const std::string& option,
+                             const std::vector<std::string>& found, const std::string& what,
+                             const std::string& expected) const {
     if (!given.empty()) {
-      const auto it = images.find(given);
-      Require(it != images.end(), bag_file, option, "topic '" + given + "' has no messages");
-      Require(std::find(found.begin(), found.end(), given) != found.end(), bag_file, option,
+      const auto it = images_.find(given);
+      Require(it != images_.end(), bag_file_, option, "topic '" + given + "' has no messages");
+      Require(std::find(found.begin(), found.end(), given) != found.end(), bag_file_, option,
               "topic '" + given + "' has encoding " +
                   Join(std::vector<std::string>(it->second.encodings.begin(),
                                                 it->second.encodings.end())) +
                   "; unsupported for " + what + " (expected " + expected + ")");
       return given;
     }
-    Require(found.size() == 1, bag_file, option,
+    Require(found.size() == 1, bag_file_, option,
             (found.empty() ? "no " + what + " Image topic" : "several " + what + " Image topics") +
-                " (expected " + expected + "); Image topics: " + Join(described) + "; give " +
+                " (expected " + expected + "); Image topics: " + Join(described_) + "; give " +
                 option);
     return found.front();
-  };
-  const std::string rgb_topic =
-      pick(options.rgb_topic, "--rgb-topic", colour, "colour", "rgb8, bgr8, rgba8, bgra8, mono8");
-  const std::string depth_topic =
-      pick(options.depth_topic, "--depth-topic", depth, "depth", "16UC1, mono16, 32FC1");
-  const ImageTopic& rgb_entry = images.at(rgb_topic);
-  const ImageTopic& depth_entry = images.at(depth_topic);
-  const std::string depth_encoding = *depth_entry.encodings.begin();
+  }
 
   // The camera: intrinsics from the first CameraInfo, size shared by both image topics.
-  Require(info.has_value(), bag_file, info_topic, "no CameraInfo message");
-  PinholeCamera camera = CameraFromInfo(*info);
-  camera.depth_scale = DepthScaleOf(depth_encoding, options.float_depth_scale);
-  camera.min_range = options.min_range;
-  camera.max_range = options.max_range;
-  camera.Check(info_source);
-  const std::pair<uint32_t, uint32_t> size{info->width, info->height};
-  for (const std::string* name : {&rgb_topic, &depth_topic}) {
-    const ImageTopic& entry = images.at(*name);
-    Require(entry.sizes.size() == 1 && *entry.sizes.begin() == size, bag_file, *name,
-            "images must all be " + std::to_string(size.first) + "x" + std::to_string(size.second) +
-                " as the CameraInfo says (registered depth)");
+  void MakeCamera() {
+    const std::string depth_encoding = *depth_entry_->encodings.begin();
+    Require(info_.has_value(), bag_file_, info_topic_, "no CameraInfo message");
+    camera_ = CameraFromInfo(*info_);
+    camera_.depth_scale = DepthScaleOf(depth_encoding, options_.float_depth_scale);
+    camera_.min_range = options_.min_range;
+    camera_.max_range = options_.max_range;
+    camera_.Check(info_source_);
+    const std::pair<uint32_t, uint32_t> size{info_->width, info_->height};
+    for (const std::string* name : {&rgb_topic_, &depth_topic_}) {
+      const ImageTopic& entry = images_.at(*name);
+      Require(entry.sizes.size() == 1 && *entry.sizes.begin() == size, bag_file_, *name,
+              "images must all be " + std::to_string(size.first) + "x" +
+                  std::to_string(size.second) + " as the CameraInfo says (registered depth)");
+    }
+    if (std::any_of(info_->d.begin(), info_->d.end(), [](double v) { return v != 0; })) {
+      ctx_.Log("warning: " + info_topic_ + " has " + info_->distortion_model +
+               " distortion; images are used as they are (pinhole)");
+    }
   }
-  if (std::any_of(info->d.begin(), info->d.end(), [](double v) { return v != 0; })) {
-    ctx.Log("warning: " + info_topic + " has " + info->distortion_model +
-            " distortion; images are used as they are (pinhole)");
+
+  std::optional<Transform> PoseAt(int64_t stamp_ns) const {
+    if (use_tf_)
+      return tf_.Lookup(options_.tf_parent, options_.tf_child, stamp_ns, options_.max_pose_gap);
+    return InterpolatePose(poses_, static_cast<double>(stamp_ns) * 1e-9, options_.max_pose_gap);
   }
 
   // Frames: paired images with a pose at the depth stamp.
-  std::sort(poses.begin(), poses.end(),
-            [](const StampedPose& a, const StampedPose& b) { return a.stamp < b.stamp; });
-  if (use_tf) {
-    for (const std::string* frame : {&options.tf_parent, &options.tf_child}) {
-      Require(tf.HasFrame(*frame), bag_file,
-              *frame == options.tf_parent ? "--tf-parent" : "--tf-child",
-              "no TF frame '" + *frame + "'; TF has: " + tf.Describe());
+  void MakeFrames() {
+    std::sort(poses_.begin(), poses_.end(),
+              [](const StampedPose& a, const StampedPose& b) { return a.stamp < b.stamp; });
+    if (use_tf_) {
+      for (const std::string* frame : {&options_.tf_parent, &options_.tf_child}) {
+        Require(tf_.HasFrame(*frame), bag_file_,
+                *frame == options_.tf_parent ? "--tf-parent" : "--tf-child",
+                "no TF frame '" + *frame + "'; TF has: " + tf_.Describe());
+      }
     }
+    pairs_ = Associate(rgb_entry_->stamps, depth_entry_->stamps,
+                       static_cast<int64_t>(std::llround(options_.max_dt * 1e9)));
+    for (const Pair& pair : pairs_) {
+      const int64_t stamp = depth_entry_->stamps[pair.depth];
+      const std::optional<Transform> T_W_C = PoseAt(stamp);
+      if (!T_W_C) {
+        ++without_pose_;
+        continue;
+      }
+      io::FlightFrame frame;
+      frame.timestamp = FormatStamp(stamp);
+      frame.time = std::stod(frame.timestamp);
+      // Listings need strictly increasing stamps: a repeated depth stamp keeps its first frame.
+      if (!frames_.empty() && frame.time <= frames_.back().time) {
+        ++repeated_;
+        continue;
+      }
+      frame.T_W_C = *T_W_C;
+      frame.iteration = static_cast<int>(frames_.size());
+      rgb_frame_[pair.rgb] = frames_.size();
+      depth_frame_[pair.depth] = frames_.size();
+      frames_.push_back(frame);
+    }
+    Require(!frames_.empty(), bag_file_, depth_topic_,
+            std::to_string(pairs_.size()) + " rgb/depth pairs within --max-dt, " +
+                std::to_string(without_pose_) + " without a pose: no frame to import" +
+                (use_tf_ ? " (TF: " + tf_.Describe() + ")" : ""));
   }
-  const auto pose_at = [&](int64_t stamp_ns) -> std::optional<Transform> {
-    if (use_tf)
-      return tf.Lookup(options.tf_parent, options.tf_child, stamp_ns, options.max_pose_gap);
-    return InterpolatePose(poses, static_cast<double>(stamp_ns) * 1e-9, options.max_pose_gap);
-  };
-  const std::vector<Pair> pairs =
-      Associate(rgb_entry.stamps, depth_entry.stamps,
-                static_cast<int64_t>(std::llround(options.max_dt * 1e9)));
-  std::vector<io::FlightFrame> frames;
-  std::map<size_t, size_t> rgb_frame, depth_frame;  // message index → frame index
-  size_t without_pose = 0, repeated = 0;
-  for (const Pair& pair : pairs) {
-    const int64_t stamp = depth_entry.stamps[pair.depth];
-    const std::optional<Transform> T_W_C = pose_at(stamp);
-    if (!T_W_C) {
-      ++without_pose;
-      continue;
-    }
-    io::FlightFrame frame;
-    frame.timestamp = FormatStamp(stamp);
-    frame.time = std::stod(frame.timestamp);
-    // Listings need strictly increasing stamps: a repeated depth stamp keeps its first frame.
-    if (!frames.empty() && frame.time <= frames.back().time) {
-      ++repeated;
-      continue;
-    }
-    frame.T_W_C = *T_W_C;
-    frame.iteration = static_cast<int>(frames.size());
-    rgb_frame[pair.rgb] = frames.size();
-    depth_frame[pair.depth] = frames.size();
-    frames.push_back(frame);
-  }
-  Require(!frames.empty(), bag_file, depth_topic,
-          std::to_string(pairs.size()) + " rgb/depth pairs within --max-dt, " +
-              std::to_string(without_pose) + " without a pose: no frame to import" +
-              (use_tf ? " (TF: " + tf.Describe() + ")" : ""));
 
   // Pass 2: decode the paired images and write frames in stamp order.
-  StagingDir staging(ctx.run_dir / "flight");
-  io::Flight header;
-  header.camera = camera;
-  io::FlightWriter writer(staging.path(), header);
-  struct Pending {
-    std::optional<ImageU8> rgb;
-    std::optional<ImageU16> depth;
-  };
-  std::map<size_t, Pending> pending;
-  size_t next = 0;
-  bag.ForEachMessage([&](const BagMessage& m) {
-    const bool is_rgb = m.topic->name == rgb_topic;
-    if (!is_rgb && m.topic->name != depth_topic) return;
-    const auto& index = is_rgb ? rgb_frame : depth_frame;
-    const auto it = index.find(m.index);
-    if (it == index.end()) return;
-    const ImageMsg image = DecodeImage(m.data, SourceOf(m));
-    if (is_rgb) {
-      pending[it->second].rgb = ToRgb(image, SourceOf(m));
-    } else {
-      pending[it->second].depth = ToDepth(image, options.float_depth_scale, SourceOf(m));
-    }
-    for (auto ready = pending.find(next);
-         ready != pending.end() && ready->second.rgb && ready->second.depth;
-         ready = pending.find(next)) {
-      writer.AddFrame(frames[next], *ready->second.rgb, *ready->second.depth, nullptr, nullptr);
-      pending.erase(ready);
-      ++next;
-    }
-  });
-  Require(next == frames.size(), bag_file, rgb_topic,
-          "the bag changed between passes (" + std::to_string(next) + " of " +
-              std::to_string(frames.size()) + " frames read)");
-  writer.Finish();
-  staging.Commit();
+  void WriteFlight() {
+    StagingDir staging(ctx_.run_dir / "flight");
+    io::Flight header;
+    header.camera = camera_;
+    io::FlightWriter writer(staging.path(), header);
+    std::map<size_t, Pending> pending;
+    size_t next = 0;
+    bag_.ForEachMessage([&](const BagMessage& m) {
+      const bool is_rgb = m.topic->name == rgb_topic_;
+      if (!is_rgb && m.topic->name != depth_topic_) return;
+      const auto& index = is_rgb ? rgb_frame_ : depth_frame_;
+      const auto it = index.find(m.index);
+      if (it == index.end()) return;
+      const ImageMsg image = DecodeImage(m.data, SourceOf(m));
+      if (is_rgb) {
+        pending[it->second].rgb = ToRgb(image, SourceOf(m));
+      } else {
+        pending[it->second].depth = ToDepth(image, options_.float_depth_scale, SourceOf(m));
+      }
+      for (auto ready = pending.find(next);
+           ready != pending.end() && ready->second.rgb && ready->second.depth;
+           ready = pending.find(next)) {
+        writer.AddFrame(frames_[next], *ready->second.rgb, *ready->second.depth, nullptr, nullptr);
+        pending.erase(ready);
+        ++next;
+      }
+    });
+    Require(next == frames_.size(), bag_file_, rgb_topic_,
+            "the bag changed between passes (" + std::to_string(next) + " of " +
+                std::to_string(frames_.size()) + " frames read)");
+    writer.Finish();
+    staging.Commit();
+  }
 
-  const fs::path flight_dir = ctx.run_dir / "flight";
-  app::RecordFrames(*ctx.db, ctx.run->id(), io::ReadFlight(flight_dir));
-  if (!bag.metadata_file().empty()) ctx.run->AddArtifact(db::Role::kIn, bag.metadata_file());
-  for (const fs::path& file : bag.files()) ctx.run->AddArtifact(db::Role::kIn, file);
-  ctx.run->AddOutputsUnder(flight_dir);
-  ctx.Log("wrote " + std::to_string(frames.size()) + " frames to " + flight_dir.string() + " (" +
-          rgb_topic + ": " + std::to_string(rgb_entry.stamps.size()) + ", " + depth_topic + ": " +
-          std::to_string(depth_entry.stamps.size()) + " messages; " + std::to_string(pairs.size()) +
-          " pairs, " + std::to_string(without_pose) + " dropped without a pose, " +
-          std::to_string(repeated) + " with a repeated stamp)");
+  void Record() {
+    const fs::path flight_dir = ctx_.run_dir / "flight";
+    app::RecordFrames(*ctx_.db, ctx_.run->id(), io::ReadFlight(flight_dir));
+    if (!bag_.metadata_file().empty()) ctx_.run->AddArtifact(db::Role::kIn, bag_.metadata_file());
+    for (const fs::path& file : bag_.files()) ctx_.run->AddArtifact(db::Role::kIn, file);
+    ctx_.run->AddOutputsUnder(flight_dir);
+    ctx_.Log("wrote " + std::to_string(frames_.size()) + " frames to " + flight_dir.string() +
+             " (" + rgb_topic_ + ": " + std::to_string(rgb_entry_->stamps.size()) + ", " +
+             depth_topic_ + ": " + std::to_string(depth_entry_->stamps.size()) + " messages; " +
+             std::to_string(pairs_.size()) + " pairs, " + std::to_string(without_pose_) +
+             " dropped without a pose, " + std::to_string(repeated_) + " with a repeated stamp)");
+  }
+
+  const Rosbag2Options& options_;
+  app::StageContext& ctx_;
+  const Bag bag_;
+  const std::string bag_file_;
+
+  // Topics.
+  std::string info_topic_, pose_topic_, rgb_topic_, depth_topic_;
+  bool use_tf_ = false;
+
+  // Pass 1.
+  std::map<std::string, ImageTopic> images_;
+  std::vector<std::string> described_;  // "<topic> (<encodings>)" of every Image topic read
+  std::optional<CameraInfoMsg> info_;
+  std::string info_source_;
+  std::vector<StampedPose> poses_;
+  TfBuffer tf_;
+  const ImageTopic* rgb_entry_ = nullptr;
+  const ImageTopic* depth_entry_ = nullptr;
+
+  // Camera and frames.
+  PinholeCamera camera_;
+  std::vector<Pair> pairs_;
+  std::vector<io::FlightFrame> frames_;
+  std::map<size_t, size_t> rgb_frame_, depth_frame_;  // message index → frame index
+  size_t without_pose_ = 0, repeated_ = 0;
+};
+
+}  // namespace
+
+void ImportRosbag2(const Rosbag2Options& options, app::StageContext& ctx) {
+  Rosbag2Import(options, ctx).Run();
 }
 
 }  // namespace semexp::import
