@@ -98,6 +98,158 @@ void WriteIfChanged(const fs::path& path, const std::string& text) {
   WriteFileAtomic(path, text);
 }
 
+// The common stages of an experiment and their options, in file order.
+using StageList = std::vector<std::pair<std::string, StageOptions>>;
+
+YAML::Node LoadYaml(const std::string& f) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(f);
+  } catch (const YAML::BadFile&) {
+    throw Error(f, "", "cannot read");
+  } catch (const YAML::Exception& e) {
+    throw Error(f, "line " + std::to_string(e.mark.line + 1), e.msg);
+  }
+  Require(root.IsMap(), f, "", "expected a YAML mapping");
+  return root;
+}
+
+// The top-level keys, the format and the fields naming the experiment.
+void ReadHeader(const YAML::Node& root, const std::string& f, Experiment& ex) {
+  static const std::set<std::string> kKeys = {"format", "name",   "world",
+                                              "seeds",  "stages", "configurations"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    Require(kKeys.count(key) != 0, f, key, "unknown key");
+  }
+  Require(RequireString(root, "format", f) == "semexp-experiment/1", f, "format",
+          "expected semexp-experiment/1");
+  ex.name = RequireString(root, "name", f);
+  Require(IsName(ex.name), f, "name", "expected [A-Za-z0-9_-]+");
+  ex.world = RequireString(root, "world", f);
+}
+
+// The file's `seeds`, unless the options give seeds.
+std::vector<int> ReadSeeds(const YAML::Node& root, const std::string& f,
+                           const ExperimentOptions& options) {
+  if (!options.seeds.empty()) return options.seeds;
+  std::vector<int> out;
+  const YAML::Node seeds = root["seeds"];
+  Require(seeds && seeds.IsSequence() && seeds.size() > 0, f, "seeds",
+          "expected a non-empty list of seeds");
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    int s = 0;
+    try {
+      s = seeds[i].as<int>();
+    } catch (const YAML::Exception&) {
+      s = 0;
+    }
+    Require(s >= 1, f, "seeds[" + std::to_string(i) + "]", "expected an integer >= 1");
+    out.push_back(s);
+  }
+  return out;
+}
+
+// The common stage list and its options, in file order.
+StageList ReadStages(const YAML::Node& root, const std::string& f) {
+  const YAML::Node stages = root["stages"];
+  Require(stages && stages.IsMap() && stages.size() > 0, f, "stages",
+          "expected a mapping of stage: options");
+  StageList common;
+  size_t last_rank = 0;
+  for (const auto& kv : stages) {
+    const std::string stage = kv.first.as<std::string>();
+    const auto& known = KnownStages();
+    const auto it = std::find(known.begin(), known.end(), stage);
+    Require(it != known.end(), f, "stages." + stage,
+            "unknown stage (expected explore, simulate, segment, annotate, fuse, replay, metrics "
+            "or render)");
+    const size_t rank = static_cast<size_t>(it - known.begin());
+    Require(common.empty() || rank > last_rank, f, "stages." + stage,
+            "out of order (explore|simulate, segment, annotate, fuse, replay, metrics, render)");
+    last_rank = rank;
+    common.emplace_back(stage, ReadStageOptions(kv.second, f, "stages." + stage));
+  }
+  Require(common.front().first == "explore" || common.front().first == "simulate", f, "stages",
+          "the first stage must be explore or simulate (it makes the flight)");
+  return common;
+}
+
+// One configuration's options per stage, each a stage of `common`.
+std::map<std::string, StageOptions> ReadOverrides(const YAML::Node& config, const std::string& f,
+                                                  const std::string& where,
+                                                  const StageList& common) {
+  std::map<std::string, StageOptions> overrides;
+  for (const auto& kv : config) {
+    const std::string key = kv.first.as<std::string>();
+    if (key == "name") continue;
+    const bool listed =
+        std::any_of(common.begin(), common.end(), [&](const auto& s) { return s.first == key; });
+    Require(listed, f, where + "." + key, "not a stage of this experiment's `stages`");
+    overrides[key] = ReadStageOptions(kv.second, f, where + "." + key);
+  }
+  return overrides;
+}
+
+// The command of `stage` in the run of configuration `name` (at `where`) and `seed`.
+StageCommand MakeCommand(const Experiment& ex, const ExperimentRun& run, const std::string& stage,
+                         const StageOptions& merged, const std::string& f,
+                         const std::string& where) {
+  StageCommand cmd;
+  cmd.stage = stage;
+  cmd.args = {"--run", run.dir.string(), "--progress", "never"};
+  if (stage == "explore" || stage == "simulate") {
+    Require(merged.count("world") == 0, f, where, "the world is the experiment's `world`");
+    cmd.args.insert(cmd.args.end(), {"--world", ex.world.string()});
+  }
+  if (stage == "explore") {
+    Require(merged.count("seed") == 0, f, where + ".explore.seed",
+            "seeds come from the experiment's `seeds`");
+    cmd.args.insert(cmd.args.end(), {"--seed", std::to_string(run.seed)});
+    if (merged.count("name") == 0) {
+      cmd.args.insert(cmd.args.end(), {"--name", run.configuration});
+    }
+  }
+  for (const auto& [k, v] : merged) Append(cmd.args, k, v);
+  return cmd;
+}
+
+// The runs of every configuration, each for every seed.
+void ReadConfigurations(const YAML::Node& root, const std::string& f, const StageList& common,
+                        const ExperimentOptions& options, Experiment& ex) {
+  const YAML::Node configs = root["configurations"];
+  Require(configs && configs.IsSequence() && configs.size() > 0, f, "configurations",
+          "expected a non-empty list");
+  std::set<std::string> names;
+  for (size_t c = 0; c < configs.size(); ++c) {
+    const std::string where = "configurations[" + std::to_string(c) + "]";
+    const YAML::Node config = configs[c];
+    Require(config.IsMap(), f, where, "expected a mapping");
+    const YAML::Node name_node = config["name"];
+    Require(name_node && name_node.IsScalar() && IsName(name_node.Scalar()), f, where + ".name",
+            "missing or not [A-Za-z0-9_-]+");
+    const std::string name = name_node.Scalar();
+    Require(names.insert(name).second, f, where + ".name",
+            "duplicate configuration '" + name + "'");
+    const std::map<std::string, StageOptions> overrides = ReadOverrides(config, f, where, common);
+    for (int seed : ex.seeds) {
+      ExperimentRun run;
+      run.configuration = name;
+      run.seed = seed;
+      run.dir = options.runs_root / ex.name / name / ("seed_" + std::to_string(seed));
+      for (const auto& [stage, base] : common) {
+        StageOptions merged = base;
+        const auto own = overrides.find(stage);
+        if (own != overrides.end()) {
+          for (const auto& [k, v] : own->second) merged[k] = v;
+        }
+        run.stages.push_back(MakeCommand(ex, run, stage, merged, f, where));
+      }
+      ex.runs.push_back(std::move(run));
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<int> ParseSeeds(const std::string& text) {
@@ -129,119 +281,13 @@ std::vector<int> ParseSeeds(const std::string& text) {
 
 Experiment LoadExperiment(const fs::path& file, const ExperimentOptions& options) {
   const std::string f = file.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(f);
-  } catch (const YAML::BadFile&) {
-    throw Error(f, "", "cannot read");
-  } catch (const YAML::Exception& e) {
-    throw Error(f, "line " + std::to_string(e.mark.line + 1), e.msg);
-  }
-  Require(root.IsMap(), f, "", "expected a YAML mapping");
-  static const std::set<std::string> kKeys = {"format", "name",   "world",
-                                              "seeds",  "stages", "configurations"};
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    Require(kKeys.count(key) != 0, f, key, "unknown key");
-  }
-  Require(RequireString(root, "format", f) == "semexp-experiment/1", f, "format",
-          "expected semexp-experiment/1");
+  const YAML::Node root = LoadYaml(f);
   Experiment ex;
   ex.file = file;
-  ex.name = RequireString(root, "name", f);
-  Require(IsName(ex.name), f, "name", "expected [A-Za-z0-9_-]+");
-  ex.world = RequireString(root, "world", f);
-
-  if (options.seeds.empty()) {
-    const YAML::Node seeds = root["seeds"];
-    Require(seeds && seeds.IsSequence() && seeds.size() > 0, f, "seeds",
-            "expected a non-empty list of seeds");
-    for (size_t i = 0; i < seeds.size(); ++i) {
-      int s = 0;
-      try {
-        s = seeds[i].as<int>();
-      } catch (const YAML::Exception&) {
-        s = 0;
-      }
-      Require(s >= 1, f, "seeds[" + std::to_string(i) + "]", "expected an integer >= 1");
-      ex.seeds.push_back(s);
-    }
-  } else {
-    ex.seeds = options.seeds;
-  }
-
-  // The common stage list and its options, in file order.
-  const YAML::Node stages = root["stages"];
-  Require(stages && stages.IsMap() && stages.size() > 0, f, "stages",
-          "expected a mapping of stage: options");
-  std::vector<std::pair<std::string, StageOptions>> common;
-  size_t last_rank = 0;
-  for (const auto& kv : stages) {
-    const std::string stage = kv.first.as<std::string>();
-    const auto& known = KnownStages();
-    const auto it = std::find(known.begin(), known.end(), stage);
-    Require(it != known.end(), f, "stages." + stage,
-            "unknown stage (expected explore, simulate, segment, annotate, fuse, replay, metrics "
-            "or render)");
-    const size_t rank = static_cast<size_t>(it - known.begin());
-    Require(common.empty() || rank > last_rank, f, "stages." + stage,
-            "out of order (explore|simulate, segment, annotate, fuse, replay, metrics, render)");
-    last_rank = rank;
-    common.emplace_back(stage, ReadStageOptions(kv.second, f, "stages." + stage));
-  }
-  Require(common.front().first == "explore" || common.front().first == "simulate", f, "stages",
-          "the first stage must be explore or simulate (it makes the flight)");
-
-  const YAML::Node configs = root["configurations"];
-  Require(configs && configs.IsSequence() && configs.size() > 0, f, "configurations",
-          "expected a non-empty list");
-  std::set<std::string> names;
-  for (size_t c = 0; c < configs.size(); ++c) {
-    const std::string where = "configurations[" + std::to_string(c) + "]";
-    const YAML::Node config = configs[c];
-    Require(config.IsMap(), f, where, "expected a mapping");
-    const YAML::Node name_node = config["name"];
-    Require(name_node && name_node.IsScalar() && IsName(name_node.Scalar()), f, where + ".name",
-            "missing or not [A-Za-z0-9_-]+");
-    const std::string name = name_node.Scalar();
-    Require(names.insert(name).second, f, where + ".name",
-            "duplicate configuration '" + name + "'");
-    std::map<std::string, StageOptions> overrides;
-    for (const auto& kv : config) {
-      const std::string key = kv.first.as<std::string>();
-      if (key == "name") continue;
-      const bool listed =
-          std::any_of(common.begin(), common.end(), [&](const auto& s) { return s.first == key; });
-      Require(listed, f, where + "." + key, "not a stage of this experiment's `stages`");
-      overrides[key] = ReadStageOptions(kv.second, f, where + "." + key);
-    }
-    for (int seed : ex.seeds) {
-      ExperimentRun run;
-      run.configuration = name;
-      run.seed = seed;
-      run.dir = options.runs_root / ex.name / name / ("seed_" + std::to_string(seed));
-      for (const auto& [stage, base] : common) {
-        StageOptions merged = base;
-        for (const auto& [k, v] : overrides[stage]) merged[k] = v;
-        StageCommand cmd;
-        cmd.stage = stage;
-        cmd.args = {"--run", run.dir.string(), "--progress", "never"};
-        if (stage == "explore" || stage == "simulate") {
-          Require(merged.count("world") == 0, f, where, "the world is the experiment's `world`");
-          cmd.args.insert(cmd.args.end(), {"--world", ex.world.string()});
-        }
-        if (stage == "explore") {
-          Require(merged.count("seed") == 0, f, where + ".explore.seed",
-                  "seeds come from the experiment's `seeds`");
-          cmd.args.insert(cmd.args.end(), {"--seed", std::to_string(seed)});
-          if (merged.count("name") == 0) cmd.args.insert(cmd.args.end(), {"--name", name});
-        }
-        for (const auto& [k, v] : merged) Append(cmd.args, k, v);
-        run.stages.push_back(std::move(cmd));
-      }
-      ex.runs.push_back(std::move(run));
-    }
-  }
+  ReadHeader(root, f, ex);
+  ex.seeds = ReadSeeds(root, f, options);
+  const StageList common = ReadStages(root, f);
+  ReadConfigurations(root, f, common, options, ex);
   return ex;
 }
 
