@@ -82,153 +82,226 @@ void RecordPlan(db::Database& database, int64_t run_id, const PlanRecord& r,
   }
 }
 
-}  // namespace
-
-void RunExplore(ExploreOptions options, app::StageContext& ctx) {
-  const world::World world = world::LoadWorld(options.world);
-  const LabelSet labels = LabelSet::LoadNamed(world.label_set);
+// Utility and interest classes against the world's label set: before any work.
+Utility CheckUtility(ExploreOptions& options, const LabelSet& labels) {
   {
-    // Utility and interest classes against the world's label set: before any work.
     const UtilityParams named = MakeUtilityParams(options.utility, options.interest, labels);
     options.utility_params.interest_labels = named.interest_labels;
   }
   const Utility utility = UtilityFromName(options.utility);
   options.integrator.num_classes = static_cast<int>(labels.size());
   options.integrator.Check();
-  ctx.run->AddArtifact(db::Role::kIn, options.world);
-  // The run keeps its world (replay and metrics need nothing outside the run directory); it is
-  // written only with the flight, so a failed explore leaves the previous one.
-  const std::string world_text = ReadFile(options.world);
+  return utility;
+}
 
+// The run keeps its world (replay and metrics need nothing outside the run directory); it is
+// written only with the flight, so a failed explore leaves the previous one.
+std::string ReadWorldText(app::StageContext& ctx, const fs::path& world) {
+  ctx.run->AddArtifact(db::Role::kIn, world);
+  return ReadFile(world);
+}
+
+segmentation::NoiseModel LoadNoise(app::StageContext& ctx, const ExploreOptions& options,
+                                   const LabelSet& labels) {
   const std::string noise_path =
       options.noise_model.empty() ? segmentation::DefaultNoiseModelPath() : options.noise_model;
-  const segmentation::NoiseModel noise = segmentation::LoadNoiseModel(noise_path, labels);
+  segmentation::NoiseModel noise = segmentation::LoadNoiseModel(noise_path, labels);
   ctx.run->AddArtifact(db::Role::kIn, noise_path);
+  return noise;
+}
 
+PinholeCamera MakeCamera(const ExploreOptions& options) {
   PinholeCamera camera = PinholeCamera::FromHorizontalFov(
       options.width, options.height, options.hfov_deg * std::numbers::pi / 180.0);
   camera.max_range = options.integrator.max_range;
-  render::Renderer renderer(camera.width, camera.height);
-  renderer.SetScene(world::Triangulate(world));
+  return camera;
+}
 
-  map::SemanticOcTree tree(options.integrator.resolution);
-  map::Integrator integrator(tree, options.integrator);
-  const cloud::AnnotateOptions annotate;  // semexp-annotate's defaults
-  // The planner's copy of the map, built once and updated with each frame's changes.
-  Visibility visibility(tree, world.bounds, options.view, EvaluatorFromName(options.evaluator),
-                        {}, options.threads);
-  std::vector<map::NodeChange> changes;
-
-  StagingDir staging(ctx.run_dir / "flight");
+io::Flight MakeHeader(const PinholeCamera& camera, const world::World& world) {
   io::Flight header;
   header.camera = camera;
   header.label_set = world.label_set;
   header.world = world.name;
   header.has_iterations = true;
-  io::FlightWriter writer(staging.path(), header);
-  size_t frame_index = 0;
+  return header;
+}
 
+// A renderer with the world's triangles as its scene.
+struct SceneRenderer {
+  SceneRenderer(const PinholeCamera& camera, const world::World& world)
+      : renderer(camera.width, camera.height) {
+    renderer.SetScene(world::Triangulate(world));
+  }
+  render::Renderer renderer;
+};
+
+// One explore run: the set-up, the views captured, the planning loop and its outputs.
+class Exploration {
+ public:
+  Exploration(ExploreOptions options, app::StageContext& ctx)
+      : options_(std::move(options)),
+        ctx_(ctx),
+        world_(world::LoadWorld(options_.world)),
+        labels_(LabelSet::LoadNamed(world_.label_set)),
+        utility_(CheckUtility(options_, labels_)),
+        world_text_(ReadWorldText(ctx_, options_.world)),
+        noise_(LoadNoise(ctx_, options_, labels_)),
+        camera_(MakeCamera(options_)),
+        scene_(camera_, world_),
+        tree_(options_.integrator.resolution),
+        integrator_(tree_, options_.integrator),
+        // The planner's copy of the map, built once and updated with each frame's changes.
+        visibility_(tree_, world_.bounds, options_.view, EvaluatorFromName(options_.evaluator), {},
+                    options_.threads),
+        staging_(ctx_.run_dir / "flight"),
+        writer_(staging_.path(), MakeHeader(camera_, world_)),
+        current_{world_.start_position, world_.start_yaw} {}
+
+  void Run() {
+    for (int k = 0; k < options_.spin_steps; ++k) {
+      Capture({current_.position_W, current_.yaw + 2 * std::numbers::pi * k / options_.spin_steps},
+              0);
+    }
+    PlanLoop();
+    Publish();
+  }
+
+ private:
   // Render, record and map one view exactly as the offline chain will see it again.
-  auto capture = [&](const View& view, int iteration) {
+  void Capture(const View& view, int iteration) {
     const Transform T_W_C = io::RoundTripTum(CameraFromYaw(view.position_W, view.yaw));
     io::FlightFrame frame;
-    frame.time = static_cast<double>(frame_index) * options.frame_period;
+    frame.time = static_cast<double>(frame_index_) * options_.frame_period;
     frame.timestamp = io::FormatTimestamp(frame.time);
     frame.T_W_C = T_W_C;
     frame.iteration = iteration;
-    ++frame_index;
+    ++frame_index_;
     const sensor::SensorFrame sensed = sensor::EncodeView(
-        renderer.Render(camera, T_W_C, options.clip_near, options.clip_far), camera);
+        scene_.renderer.Render(camera_, T_W_C, options_.clip_near, options_.clip_far), camera_);
     const segmentation::FrameSegmentation seg = segmentation::SegmentSynthetic(
-        noise, camera, sensed.labels, sensed.depth,
-        segmentation::FrameSeed(options.segment_seed, frame.timestamp));
-    changes.clear();
-    integrator.Integrate(cloud::Backproject(camera, T_W_C, sensed.depth, &seg, annotate), nullptr,
-                         &changes);
-    visibility.Update(changes);
-    writer.AddFrame(frame, sensed.rgb, sensed.depth, &sensed.labels, &sensed.instances);
-  };
-
-  const int64_t run_id = ctx.run->id();
-  std::vector<PlanRecord> log;
-  View current{world.start_position, world.start_yaw};
-  for (int k = 0; k < options.spin_steps; ++k) {
-    capture({current.position_W, current.yaw + 2 * std::numbers::pi * k / options.spin_steps}, 0);
+        noise_, camera_, sensed.labels, sensed.depth,
+        segmentation::FrameSeed(options_.segment_seed, frame.timestamp));
+    changes_.clear();
+    integrator_.Integrate(cloud::Backproject(camera_, T_W_C, sensed.depth, &seg, annotate_),
+                          nullptr, &changes_);
+    visibility_.Update(changes_);
+    writer_.AddFrame(frame, sensed.rgb, sensed.depth, &sensed.labels, &sensed.instances);
   }
 
-  const Rrt rrt(tree, world.bounds, options.planner);
-  std::vector<View> reseed;
-  std::string reason = "iterations";
-  int last_recorded = 0;
-  Progress progress("explore", static_cast<size_t>(options.iterations), ctx.progress);
-  for (int it = 1; it <= options.iterations; ++it) {
-    std::mt19937_64 rng(StreamSeed(options.seed, static_cast<uint64_t>(it)));
+  // The planning loop: plan from the current view, fly the branch's first edge, capture.
+  void PlanLoop() {
+    const Rrt rrt(tree_, world_.bounds, options_.planner);
+    std::vector<View> reseed;
+    Progress progress("explore", static_cast<size_t>(options_.iterations), ctx_.progress);
+    for (int it = 1; it <= options_.iterations; ++it) {
+      if (!Iterate(rrt, it, reseed)) break;
+      progress.Tick();
+      if (AllLabelled(tree_, options_.utility_params.confidence_threshold)) {
+        reason_ = "labelled";
+        break;
+      }
+    }
+    progress.Done();
+  }
+
+  // One planning iteration; false when no plan has a gain.
+  bool Iterate(const Rrt& rrt, int it, std::vector<View>& reseed) {
+    std::mt19937_64 rng(StreamSeed(options_.seed, static_cast<uint64_t>(it)));
     const auto start = std::chrono::steady_clock::now();
-    const Plan plan =
-        rrt.Grow(current, reseed,
-                 UtilityGains(visibility, utility, options.utility_params, tree.getResolution()),
-                 options.utility_params, rng);
+    const planner::Plan plan = rrt.Grow(
+        current_, reseed,
+        UtilityGains(visibility_, utility_, options_.utility_params, tree_.getResolution()),
+        options_.utility_params, rng);
     const double plan_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!plan.found || plan.branch.size() < 2) {
-      reason = "no_gain";
-      break;
+      reason_ = "no_gain";
+      return false;
     }
     const View target = plan.nodes[static_cast<size_t>(plan.branch[1])].view;
     reseed.clear();
     for (size_t b = 2; b < plan.branch.size(); ++b) {
       reseed.push_back(plan.nodes[static_cast<size_t>(plan.branch[b])].view);
     }
-    log.push_back(
-        {it, plan, target, plan_seconds, (target.position_W - current.position_W).norm()});
-    last_recorded = it;
-    current = target;
-    capture(current, it);
-    progress.Tick();
-    if (AllLabelled(tree, options.utility_params.confidence_threshold)) {
-      reason = "labelled";
-      break;
-    }
+    log_.push_back(
+        {it, plan, target, plan_seconds, (target.position_W - current_.position_W).norm()});
+    last_recorded_ = it;
+    current_ = target;
+    Capture(current_, it);
+    return true;
   }
-  progress.Done();
 
   // Everything is written under temporary names first; the database (planner log, frames) and
   // then the files are replaced only once the whole run has succeeded.
-  writer.Finish();
-  const fs::path map_dir = ctx.run_dir / "map";
-  EnsureWritableDir(map_dir);
-  const fs::path final_map = map_dir / "explore_final.ot";
-  const fs::path tmp = map_dir / (".explore_final.ot.tmp-" + std::to_string(::getpid()));
-  struct RemoveUnlessPublished {
-    const fs::path& path;
-    ~RemoveUnlessPublished() {
-      std::error_code ignored;
-      fs::remove(path, ignored);  // a no-op once renamed
+  void Publish() {
+    const int64_t run_id = ctx_.run->id();
+    writer_.Finish();
+    const fs::path map_dir = ctx_.run_dir / "map";
+    EnsureWritableDir(map_dir);
+    const fs::path final_map = map_dir / "explore_final.ot";
+    const fs::path tmp = map_dir / (".explore_final.ot.tmp-" + std::to_string(::getpid()));
+    struct RemoveUnlessPublished {
+      const fs::path& path;
+      ~RemoveUnlessPublished() {
+        std::error_code ignored;
+        fs::remove(path, ignored);  // a no-op once renamed
+      }
+    } tmp_guard{tmp};
+    io::WriteSemanticTree(tree_, tmp);
+    {
+      db::Transaction tx(*ctx_.db);
+      ctx_.db->Exec("DELETE FROM iterations");  // a rerun replaces the planner log (cascades)
+      for (const PlanRecord& r : log_) RecordPlan(*ctx_.db, run_id, r, options_.utility);
+      if (last_recorded_ > 0) {
+        ctx_.db->Prepare("UPDATE iterations SET termination_reason = ? WHERE iteration = ?")
+            .Run(reason_, last_recorded_);
+      }
+      app::RecordFrames(*ctx_.db, run_id, io::ReadFlight(staging_.path()));
+      tx.Commit();
     }
-  } tmp_guard{tmp};
-  io::WriteSemanticTree(tree, tmp);
-  {
-    db::Transaction tx(*ctx.db);
-    ctx.db->Exec("DELETE FROM iterations");  // a rerun replaces the planner log (cascades)
-    for (const PlanRecord& r : log) RecordPlan(*ctx.db, run_id, r, options.utility);
-    if (last_recorded > 0) {
-      ctx.db->Prepare("UPDATE iterations SET termination_reason = ? WHERE iteration = ?")
-          .Run(reason, last_recorded);
-    }
-    app::RecordFrames(*ctx.db, run_id, io::ReadFlight(staging.path()));
-    tx.Commit();
-  }
-  staging.Commit();
-  std::error_code ec;
-  fs::rename(tmp, final_map, ec);
-  if (ec) throw Error(final_map.string(), "", "cannot publish: " + ec.message());
-  WriteFileAtomic(ctx.run_dir / "world.json", world_text);
+    staging_.Commit();
+    std::error_code ec;
+    fs::rename(tmp, final_map, ec);
+    if (ec) throw Error(final_map.string(), "", "cannot publish: " + ec.message());
+    WriteFileAtomic(ctx_.run_dir / "world.json", world_text_);
 
-  ctx.run->AddOutputsUnder(ctx.run_dir / "flight");
-  ctx.run->AddArtifact(db::Role::kOut, final_map);
-  ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "world.json");
-  ctx.Log(std::to_string(last_recorded) + " iterations (" + reason + "), " +
-          std::to_string(frame_index) + " frames, map " + final_map.string());
+    ctx_.run->AddOutputsUnder(ctx_.run_dir / "flight");
+    ctx_.run->AddArtifact(db::Role::kOut, final_map);
+    ctx_.run->AddArtifact(db::Role::kOut, ctx_.run_dir / "world.json");
+    ctx_.Log(std::to_string(last_recorded_) + " iterations (" + reason_ + "), " +
+             std::to_string(frame_index_) + " frames, map " + final_map.string());
+  }
+
+  // Set-up, in construction order.
+  ExploreOptions options_;
+  app::StageContext& ctx_;
+  const world::World world_;
+  const LabelSet labels_;
+  const Utility utility_;
+  const std::string world_text_;
+  const segmentation::NoiseModel noise_;
+  const PinholeCamera camera_;
+  SceneRenderer scene_;
+  map::SemanticOcTree tree_;
+  map::Integrator integrator_;
+  const cloud::AnnotateOptions annotate_{};  // semexp-annotate's defaults
+  Visibility visibility_;
+  std::vector<map::NodeChange> changes_;
+  StagingDir staging_;
+  io::FlightWriter writer_;
+
+  // The loop's state.
+  size_t frame_index_ = 0;
+  View current_;
+  std::vector<PlanRecord> log_;
+  std::string reason_ = "iterations";
+  int last_recorded_ = 0;
+};
+
+}  // namespace
+
+void RunExplore(ExploreOptions options, app::StageContext& ctx) {
+  Exploration(std::move(options), ctx).Run();
 }
 
 }  // namespace semexp::stages
