@@ -191,7 +191,7 @@ std::map<std::string, StageOptions> ReadOverrides(const YAML::Node& config, cons
   return overrides;
 }
 
-// The command of `stage` in the run of configuration `name` (at `where`) and `seed`.
+// The command of `stage` in `run`; `where` names the run's configuration in errors.
 StageCommand MakeCommand(const Experiment& ex, const ExperimentRun& run, const std::string& stage,
                          const StageOptions& merged, const std::string& f,
                          const std::string& where) {
