@@ -332,35 +332,28 @@ MapLogReader::MapLogReader(const fs::path& path)
   header_.fusion = fusion == 1 ? map::Fusion::kBayes : map::Fusion::kMax;
 }
 
-bool MapLogReader::Next(MapLogFrame& frame) {
-  if (!error_field_.empty()) throw Error(path_.string(), error_field_, error_what_);
-  if (ended_) return false;
-  const std::string field = FrameField(frames_);
-  if (offset_ == file_size_) {
-    Fail(field, "missing end record: the file ends after " + std::to_string(frames_) +
-                    " frames (the writer did not finish)");
+// The end record after the type byte: its frame count must be the frames read, and nothing may
+// follow it.
+void MapLogReader::ReadEndRecord(const std::string& field) {
+  block_.resize(9);
+  ReadExactly(block_.data() + 1, 8, field);
+  Cursor c(block_.data() + 1);
+  const uint32_t count = c.U32();
+  if (c.U32() != Crc32(block_.data(), 5)) Fail(field, "checksum mismatch (end record)");
+  if (count != frames_) {
+    Fail(field, "end record counts " + std::to_string(count) + " frames, the file holds " +
+                    std::to_string(frames_));
   }
-  block_.resize(1);
-  ReadExactly(block_.data(), 1, field);
-  if (block_[0] == kEndRecord) {
-    block_.resize(9);
-    ReadExactly(block_.data() + 1, 8, field);
-    Cursor c(block_.data() + 1);
-    const uint32_t count = c.U32();
-    if (c.U32() != Crc32(block_.data(), 5)) Fail(field, "checksum mismatch (end record)");
-    if (count != frames_) {
-      Fail(field, "end record counts " + std::to_string(count) + " frames, the file holds " +
-                      std::to_string(frames_));
-    }
-    if (offset_ != file_size_) {
-      Fail(field, std::to_string(file_size_ - offset_) + " bytes after the end record");
-    }
-    ended_ = true;
-    return false;
+  if (offset_ != file_size_) {
+    Fail(field, std::to_string(file_size_ - offset_) + " bytes after the end record");
   }
-  if (block_[0] != kFrameRecord) {
-    Fail(field, "unknown record type " + std::to_string(static_cast<uint8_t>(block_[0])));
-  }
+  ended_ = true;
+}
+
+// A frame block after the type byte: its metadata into `frame`, its entries decompressed into
+// raw_; returns the entry count and their raw size.
+MapLogReader::BlockSizes MapLogReader::ReadFrameBlock(const std::string& field,
+                                                     MapLogFrame& frame) {
   // Type, index, iteration, timestamp length.
   block_.resize(11);
   ReadExactly(block_.data() + 1, 10, field);
@@ -399,9 +392,17 @@ bool MapLogReader::Next(MapLogFrame& frame) {
                     std::to_string(raw_size));
   }
 
+  return {n, raw_size};
+}
+
+// The entries' kinds and top-k flags decide which columns each has: checks them against the
+// raw size and sets every change's kind.
+void MapLogReader::CheckEntryLayout(const std::string& field, const BlockSizes& sizes,
+                                    std::vector<NodeChange>& changes) {
+  const uint32_t n = sizes.entries;
+  const uint32_t raw_size = sizes.raw_bytes;
   // Kinds and has_topk decide which columns an entry has: check them and the size first.
-  frame.changes.assign(n, NodeChange{});
-  std::vector<NodeChange>& changes = frame.changes;
+  changes.assign(n, NodeChange{});
   size_t with_log_odds = 0;
   size_t with_semantics = 0;
   for (uint32_t i = 0; i < n; ++i) {
@@ -431,6 +432,11 @@ bool MapLogReader::Next(MapLogFrame& frame) {
     Fail(field, "entries take " + std::to_string(raw_size) + " bytes, their kinds need " +
                     std::to_string(expected));
   }
+}
+
+// The columns of checked entries: depths, delta-coded keys, log-odds, semantics, top-k.
+void MapLogReader::ReadColumns(const std::string& field, std::vector<NodeChange>& changes) {
+  const auto n = static_cast<uint32_t>(changes.size());
   Cursor c(raw_.data() + n);
   for (uint32_t i = 0; i < n; ++i) {
     changes[i].depth = c.U8();
@@ -474,6 +480,28 @@ bool MapLogReader::Next(MapLogFrame& frame) {
       Fail(field, "entry " + std::to_string(i) + ": log-odds not finite");
     }
   }
+}
+
+bool MapLogReader::Next(MapLogFrame& frame) {
+  if (!error_field_.empty()) throw Error(path_.string(), error_field_, error_what_);
+  if (ended_) return false;
+  const std::string field = FrameField(frames_);
+  if (offset_ == file_size_) {
+    Fail(field, "missing end record: the file ends after " + std::to_string(frames_) +
+                    " frames (the writer did not finish)");
+  }
+  block_.resize(1);
+  ReadExactly(block_.data(), 1, field);
+  if (block_[0] == kEndRecord) {
+    ReadEndRecord(field);
+    return false;
+  }
+  if (block_[0] != kFrameRecord) {
+    Fail(field, "unknown record type " + std::to_string(static_cast<uint8_t>(block_[0])));
+  }
+  const BlockSizes sizes = ReadFrameBlock(field, frame);
+  CheckEntryLayout(field, sizes, frame.changes);
+  ReadColumns(field, frame.changes);
   ++frames_;
   return true;
 }

@@ -111,6 +111,15 @@ class MapLogReader {
   struct Decompressor;
   [[noreturn]] void Fail(const std::string& field, const std::string& what);
   void ReadExactly(char* data, size_t size, const std::string& field);
+  struct BlockSizes {
+    uint32_t entries = 0;
+    uint32_t raw_bytes = 0;
+  };
+  void ReadEndRecord(const std::string& field);
+  BlockSizes ReadFrameBlock(const std::string& field, MapLogFrame& frame);
+  void CheckEntryLayout(const std::string& field, const BlockSizes& sizes,
+                        std::vector<map::NodeChange>& changes);
+  void ReadColumns(const std::string& field, std::vector<map::NodeChange>& changes);
 
   fs::path path_;
   std::ifstream in_;
