@@ -86,7 +86,9 @@ nlohmann::json OptionsJson(const CLI::App& app) {
   for (const CLI::Option* opt : app.get_options()) {
     if (opt->get_lnames().empty()) continue;
     const std::string& name = opt->get_lnames().front();
-    if (name == "help" || name == "version" || name == "config") continue;
+    if (name == "help" || name == "version" || name == "config" || name == "check-options") {
+      continue;
+    }
     if (opt->count() > 0) {
       const auto& results = opt->results();
       json[name] = results.size() == 1 ? nlohmann::json(results.front()) : nlohmann::json(results);

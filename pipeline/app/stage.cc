@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "pipeline/app/cli.h"
+#include "pipeline/app/termination.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
 
@@ -47,6 +48,9 @@ Stage::Stage(std::string name, std::string description, WorkDir dir)
   app_.add_flag("--quiet", common_.quiet, "No informational messages");
   app_.add_option("--progress", common_.progress, "Progress bar on stderr: auto|always|never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
+  app_.add_flag("--check-options", common_.check_options,
+                "Parse and check the options as a run would, then exit 0 (nothing is read from "
+                "or written to the run directory)");
 }
 
 int Stage::Main(int argc, char** argv, const std::function<void()>& check,
@@ -69,6 +73,7 @@ int Stage::Main(int argc, char** argv, const std::function<void()>& check,
     std::cerr << prog << ": usage: " << e.what() << "\n";
     return static_cast<int>(ExitCode::kUsage);
   }
+  if (common_.check_options) return static_cast<int>(ExitCode::kOk);
 
   StageContext ctx;
   ctx.stage = name_;
@@ -83,6 +88,7 @@ int Stage::Main(int argc, char** argv, const std::function<void()>& check,
         {name_, Version(), JoinCommandLine(argc, argv), OptionsJson(app_).dump()});
     ctx.db = &database;
     ctx.run = &stage_run;
+    const TerminationGuard guard(prog, ctx.run_dir, ctx.run_dir / dir_.db_file, stage_run.id());
     try {
       run(ctx);
     } catch (const Error& e) {

@@ -21,6 +21,7 @@ struct CommonOptions {
   std::string config;             // --config: YAML file of stage options (command line wins)
   bool quiet = false;             // --quiet: no informational messages
   std::string progress = "auto";  // --progress: auto | always | never
+  bool check_options = false;     // --check-options: check the options, then exit
 };
 
 // What a stage's work function gets: where to work, the run database, its own stage run (for

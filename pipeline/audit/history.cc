@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "pipeline/app/recorded.h"
+#include "pipeline/app/recorded_options.h"
 #include "pipeline/audit/text.h"
 #include "pipeline/core/error.h"
 #include "pipeline/db/frames.h"

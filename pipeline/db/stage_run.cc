@@ -192,14 +192,23 @@ void StageRun::End(const std::string& status, const std::optional<std::string>& 
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const Usage usage = ProcessUsage(db_);
+  // A run another connection marked 'interrupted' (MarkRunInterrupted) stays so.
   Statement update = db_.Prepare(
       "UPDATE stage_runs SET status = ?, error = ?, ended_at = ?, wall_seconds = ?, "
-      "cpu_seconds = ?, peak_rss_mb = ? WHERE id = ?");
+      "cpu_seconds = ?, peak_rss_mb = ? WHERE id = ? AND status = 'running'");
   update.Run(status, error, NowUtc(), wall, std::max(0.0, usage.cpu_seconds - cpu_start_),
              usage.peak_rss_mb, id_);
   ended_ = true;
   const std::lock_guard<std::mutex> lock(RegistryMutex());
   Registry().erase({db_key_, id_});
+}
+
+void MarkRunInterrupted(const fs::path& db_file, int64_t id, const std::string& error) {
+  Database db = Database::Open(db_file);
+  db.Prepare(
+        "UPDATE stage_runs SET status = 'interrupted', error = ?, ended_at = NULL "
+        "WHERE id = ? AND status = 'running'")
+      .Run(error, id);
 }
 
 }  // namespace semexp::db

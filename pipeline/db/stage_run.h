@@ -65,4 +65,9 @@ class StageRun {
 // loss) as 'interrupted'. Rows of live processes, and of this process's own StageRuns, stay.
 void MarkInterruptedRuns(Database& db);
 
+// Marks stage run `id` of the run.db at `db_file` 'interrupted' with `error`, on a connection of
+// its own (for a thread that ends the process while the stage's own connection is busy). Rows
+// that already ended stay as they are.
+void MarkRunInterrupted(const fs::path& db_file, int64_t id, const std::string& error);
+
 }  // namespace semexp::db

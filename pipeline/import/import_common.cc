@@ -3,7 +3,7 @@
 #include <array>
 #include <fstream>
 
-#include "pipeline/app/records.h"
+#include "pipeline/app/record_frames.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/io/image_io.h"

@@ -11,7 +11,7 @@
 #include <system_error>
 #include <vector>
 
-#include "pipeline/app/records.h"
+#include "pipeline/app/record_frames.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/cloud/cloud.h"
 #include "pipeline/core/error.h"

@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "pipeline/app/cli.h"
-#include "pipeline/app/recorded.h"
+#include "pipeline/app/recorded_options.h"
 #include "pipeline/core/error.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/run_layout.h"

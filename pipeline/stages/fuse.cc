@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "pipeline/app/cli.h"
-#include "pipeline/app/recorded.h"
+#include "pipeline/app/recorded_options.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/cloud/cloud.h"
 #include "pipeline/core/error.h"

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "pipeline/app/cli.h"
-#include "pipeline/app/recorded.h"
+#include "pipeline/app/recorded_options.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"

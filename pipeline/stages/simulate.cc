@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "pipeline/app/records.h"
+#include "pipeline/app/record_frames.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"

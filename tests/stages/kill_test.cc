@@ -200,6 +200,40 @@ TEST_F(Kill, FuseKilledMidwayKeepsThePreviousMapAndTheRerunMatchesACleanRun) {
   EXPECT_EQ(history(run), history(Dir() / "clean"));
 }
 
+// SIGTERM (what scancel and a workflow engine's cancel send) is a clean end: the stage marks its
+// own row 'interrupted' naming the signal, removes its staging, exits 128 + 15, and the previous
+// outputs stay as they were.
+TEST_F(Kill, ExploreTerminatedMidwayRecordsItselfInterruptedAndLeavesNoStaging) {
+  TempDir work;
+  const fs::path run = work / "run";
+  fs::copy(Dir() / "previous", run, fs::copy_options::recursive);
+  const auto before = Published(run);
+  const auto data_before = testing::DataDigest(run / "run.db");
+
+  const pid_t pid =
+      testing::Spawn("semexp-explore", ExploreArgs(run, 1), work / "out", work / "err");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (CountFiles(run, ".flight.tmp-") < 16 * 2) {
+    int code = 0;
+    ASSERT_FALSE(testing::Ended(pid, &code)) << "explore ended (exit " << code << ") too soon";
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no progress seen";
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  EXPECT_EQ(testing::WaitExit(pid), 128 + SIGTERM);
+  EXPECT_FALSE(HasTemporary(run));
+  EXPECT_EQ(testing::TreeDiff(before, Published(run)), std::vector<std::string>{});
+  EXPECT_EQ(testing::DataDigest(run / "run.db"), data_before) << "the planner log changed";
+  EXPECT_EQ(Statuses(run, "explore"), (std::vector<std::string>{"ok", "interrupted"}));
+  db::Database database = db::Database::Open(run / "run.db");
+  auto q = database.Prepare(
+      "SELECT error FROM stage_runs WHERE stage = 'explore' ORDER BY id DESC LIMIT 1");
+  ASSERT_TRUE(q.Step());
+  EXPECT_EQ(q.Text(0), "terminated by signal 15 (SIGTERM)");
+  EXPECT_NE(ReadText(work / "err").find("semexp-explore: error: terminated by signal 15"),
+            std::string::npos);
+}
+
 TEST_F(Kill, ExploreKilledMidwayKeepsThePreviousFlightAndPlannerLog) {
   TempDir work;
   const fs::path run = work / "run";

@@ -7,7 +7,7 @@
 #include <optional>
 #include <set>
 
-#include "pipeline/app/records.h"
+#include "pipeline/app/record_frames.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
 #include "pipeline/import/poses.h"

@@ -1,4 +1,4 @@
-#include "pipeline/app/records.h"
+#include "pipeline/app/record_frames.h"
 
 #include <Eigen/Geometry>
 #include <string>

@@ -1,4 +1,4 @@
-#include "pipeline/app/recorded.h"
+#include "pipeline/app/recorded_options.h"
 
 #include <set>
 #include <vector>
