@@ -1,8 +1,10 @@
 #include "pipeline/stages/experiment.h"
 
+#include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -317,12 +319,23 @@ namespace {
 struct Intermediate {
   fs::path (io::RunLayout::*dir)() const;  // where in the run directory
   const char* producer;                    // the stage that writes it
+  const char* keep_flag;                   // the reader's option that keeps it (default true)
 };
 const std::map<std::string, Intermediate>& Intermediates() {
   static const std::map<std::string, Intermediate> kInputs = {
-      {"annotate", {&io::RunLayout::segmentation, "segment"}},
-      {"fuse", {&io::RunLayout::clouds, "annotate"}}};
+      {"annotate", {&io::RunLayout::segmentation, "segment", "--keep-segmentation"}},
+      {"fuse", {&io::RunLayout::clouds, "annotate", "--keep-clouds"}}};
   return kInputs;
+}
+
+// Whether `cmd` removes its intermediate once consumed (its keep flag set to false).
+bool RemovesInput(const StageCommand& cmd, const Intermediate& input) {
+  for (size_t i = 0; i + 1 < cmd.args.size(); ++i) {
+    if (cmd.args[i] != input.keep_flag) continue;
+    const std::string& v = cmd.args[i + 1];
+    return v == "false" || v == "0" || v == "off" || v == "no";
+  }
+  return false;
 }
 
 // The shell line that runs `cmd`, first re-making its input when an earlier stage removed it
@@ -341,6 +354,66 @@ std::string WithInput(const ExperimentRun& run, const StageCommand& cmd, const f
 }
 
 }  // namespace
+
+namespace {
+
+// The first line `line` prints (stdout and stderr) and its exit status.
+std::pair<int, std::string> RunForStatus(const std::string& line) {
+  FILE* pipe = popen((line + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) throw Error("", "", "cannot start: " + line);
+  std::string out;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) {
+    if (out.empty() || out.back() != '\n') out += buffer;
+  }
+  const int status = pclose(pipe);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, out.substr(0, out.find('\n'))};
+}
+
+void CheckCommand(const fs::path& file, const std::string& where, const std::string& line) {
+  const auto [status, message] = RunForStatus(line + " --check-options");
+  if (status == 0) return;
+  throw Error(file.string(), where,
+              message.empty() ? "exit status " + std::to_string(status) : message);
+}
+
+}  // namespace
+
+// `cmd` without its run directory: runs whose commands differ only there check once.
+std::string WithoutRunDir(const StageCommand& cmd) {
+  std::string key = cmd.stage;
+  for (size_t i = 0; i < cmd.args.size(); ++i) {
+    if (cmd.args[i] == "--run" && i + 1 < cmd.args.size()) {
+      ++i;
+      continue;
+    }
+    key += '\0' + cmd.args[i];
+  }
+  return key;
+}
+
+size_t CheckCommands(const std::vector<Experiment>& experiments, const GenerateOptions& options) {
+  size_t checked = 0;
+  std::set<std::string> seen;
+  for (const Experiment& ex : experiments) {
+    for (const ExperimentRun& run : ex.runs) {
+      if (run.seed != ex.runs.front().seed) continue;  // seeds only change --seed and --run
+      for (const StageCommand& cmd : run.stages) {
+        if (!seen.insert(WithoutRunDir(cmd)).second) continue;
+        CheckCommand(ex.file, "stages." + cmd.stage + " (configuration " + run.configuration + ")",
+                     CommandLine(options.bin, cmd));
+        ++checked;
+      }
+    }
+  }
+  if (!options.report.empty() && !experiments.empty()) {
+    CheckCommand(experiments.front().file, "report",
+                 CommandLine(options.bin, ReportCommand(experiments, options.report)));
+    ++checked;
+  }
+  return checked;
+}
 
 std::string GenerateMake(const std::vector<Experiment>& experiments,
                          const GenerateOptions& options) {
@@ -390,30 +463,56 @@ std::string GenerateMake(const std::vector<Experiment>& experiments,
   return mk;
 }
 
+namespace {
+
+nlohmann::json Argv(const fs::path& bin, const StageCommand& cmd) {
+  nlohmann::json argv = {(bin / ("semexp-" + cmd.stage)).string()};
+  for (const std::string& a : cmd.args) argv.push_back(a);
+  return argv;
+}
+
+// One stage of a run for a workflow engine: its command, the stamp make writes after it, the
+// command as make records it, and the intermediate it reads (which an earlier stage of the same
+// run writes and this one may remove).
+nlohmann::json StageJob(const ExperimentRun& run, const StageCommand& cmd, const fs::path& bin) {
+  nlohmann::json job = {{"stage", cmd.stage},
+                        {"argv", Argv(bin, cmd)},
+                        {"command_line", CommandLine(bin, cmd)},
+                        {"stamp", Stamp(run, cmd.stage).string()},
+                        {"command_file", (run.dir / ".make" / (cmd.stage + ".cmd")).string()}};
+  const auto input = Intermediates().find(cmd.stage);
+  if (input != Intermediates().end()) {
+    job["intermediate"] = {{"dir", (io::RunLayout(run.dir).*input->second.dir)().string()},
+                           {"producer", input->second.producer},
+                           {"removed", RemovesInput(cmd, input->second)}};
+  }
+  return job;
+}
+
+}  // namespace
+
 std::string GenerateJson(const std::vector<Experiment>& experiments,
                          const GenerateOptions& options) {
   nlohmann::json runs = nlohmann::json::array();
   for (const Experiment& ex : experiments) {
     for (const ExperimentRun& run : ex.runs) {
-      nlohmann::json commands = nlohmann::json::array();
-      for (const StageCommand& cmd : run.stages) {
-        nlohmann::json argv = {(options.bin / ("semexp-" + cmd.stage)).string()};
-        for (const std::string& a : cmd.args) argv.push_back(a);
-        commands.push_back(argv);
-      }
+      nlohmann::json stages = nlohmann::json::array();
+      for (const StageCommand& cmd : run.stages) stages.push_back(StageJob(run, cmd, options.bin));
       runs.push_back({{"experiment", ex.name},
+                      {"world", ex.world.string()},
                       {"configuration", run.configuration},
                       {"seed", run.seed},
                       {"dir", run.dir.string()},
-                      {"commands", commands}});
+                      {"stages", stages}});
     }
   }
-  nlohmann::json out = {{"format", "semexp-jobs/1"}, {"runs", runs}};
+  nlohmann::json out = {{"format", "semexp-jobs/2"}, {"runs", runs}};
   if (!options.report.empty()) {
     const StageCommand report = ReportCommand(experiments, options.report);
-    nlohmann::json argv = {(options.bin / "semexp-report").string()};
-    for (const std::string& a : report.args) argv.push_back(a);
-    out["report"] = argv;
+    out["report"] = {{"argv", Argv(options.bin, report)},
+                     {"command_line", CommandLine(options.bin, report)},
+                     {"dir", options.report.string()},
+                     {"index", (options.report / "index.html").string()}};
   }
   return out.dump(2) + "\n";
 }

@@ -59,9 +59,17 @@ struct GenerateOptions {
 // follows, and nothing else). Writes the .cmd files.
 std::string GenerateMake(const std::vector<Experiment>& experiments,
                          const GenerateOptions& options);
-// {"runs": [{"dir", "configuration", "seed", "commands": [[argv...], ...]}], "report": [argv]}.
+// The job list of schemas/experiment.md ("semexp-jobs/2"): per run its stages' commands, stamps
+// and intermediates, and the report command.
 std::string GenerateJson(const std::vector<Experiment>& experiments,
                          const GenerateOptions& options);
+
+// Runs each distinct stage command (first seed: seeds change no option; commands that differ
+// only in the run directory once) and the report command with --check-options, so each stage
+// parses and checks its options as a run would, reading and writing nothing. Throws Error naming
+// the experiment file, the stage and the configuration, with the stage's own message, at the
+// first command refused; returns how many commands ran.
+size_t CheckCommands(const std::vector<Experiment>& experiments, const GenerateOptions& options);
 
 // The command line of one stage, shell-quoted.
 std::string CommandLine(const std::filesystem::path& bin, const StageCommand& command);

@@ -22,13 +22,15 @@ int main(int argc, char** argv) {
 
   CLI::App cli(
       "Turn experiment files (pipeline/experiments/*.yaml, schemas/experiment.md) into make rules "
-      "(`make`), a JSON job list for a workflow engine (`json`) or their run directories (`list`).",
+      "(`make`), a JSON job list for a workflow engine (`json`) or their run directories (`list`); "
+      "`check` runs every stage command with --check-options, so a bad option fails before any "
+      "run.",
       "semexp-experiment");
   cli.option_defaults()->always_capture_default();
   cli.set_version_flag("--version", "semexp " + app::Version());
-  cli.add_option("format", format, "make | json | list")
+  cli.add_option("format", format, "make | json | list | check")
       ->required()
-      ->check(CLI::IsMember({"make", "json", "list"}));
+      ->check(CLI::IsMember({"make", "json", "list", "check"}));
   cli.add_option("experiments", files, "Experiment files (YAML)")->required();
   cli.add_option("--seeds", seeds, "N (seeds 1..N) or a list 1,4,7 (default: each file's seeds)");
   cli.add_option("--runs-root", runs_root, "Run directories go below ROOT/EXPERIMENT/CONFIG/");
@@ -54,6 +56,9 @@ int main(int argc, char** argv) {
       text = semexp::stages::GenerateMake(experiments, generate);
     } else if (format == "json") {
       text = semexp::stages::GenerateJson(experiments, generate);
+    } else if (format == "check") {
+      const size_t n = semexp::stages::CheckCommands(experiments, generate);
+      std::cerr << "semexp-experiment: " << n << " stage commands checked\n";
     } else {
       for (const auto& ex : experiments) {
         for (const auto& run : ex.runs) text += run.dir.string() + "\n";

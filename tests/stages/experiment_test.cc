@@ -98,24 +98,76 @@ TEST(Experiment, JsonJobListForWorkflowEngines) {
                                                             " --seeds 3 --runs-root R --bin B");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json jobs = nlohmann::json::parse(r.out);
-  EXPECT_EQ(jobs["format"], "semexp-jobs/1");
+  EXPECT_EQ(jobs["format"], "semexp-jobs/2");
   ASSERT_EQ(jobs["runs"].size(), 6u);  // 2 configurations × seeds 1..3
   const auto& run = jobs["runs"][5];
   EXPECT_EQ(run["configuration"], "svoi");
   EXPECT_EQ(run["seed"], 3);
   EXPECT_EQ(run["dir"], "R/tiny/svoi/seed_3");
-  ASSERT_EQ(run["commands"].size(), 6u);
-  const std::vector<std::string> explore = run["commands"][0];
+  ASSERT_EQ(run["stages"].size(), 6u);
+  const auto& first = run["stages"][0];
+  EXPECT_EQ(first["stage"], "explore");
+  EXPECT_EQ(first["stamp"], "R/tiny/svoi/seed_3/.make/explore.ok");
+  EXPECT_EQ(first["command_file"], "R/tiny/svoi/seed_3/.make/explore.cmd");
+  const std::vector<std::string> explore = first["argv"];
   EXPECT_EQ(explore[0], "B/semexp-explore");
-  const std::string joined = [&] {
-    std::string s;
-    for (const auto& a : explore) s += a + " ";
-    return s;
-  }();
+  const std::string joined = first["command_line"];
+  EXPECT_EQ(joined.rfind("B/semexp-explore --run R/tiny/svoi/seed_3 ", 0), 0u) << joined;
   EXPECT_NE(joined.find("--seed 3 --name svoi"), std::string::npos) << joined;
   EXPECT_NE(joined.find("--utility svoi"), std::string::npos) << joined;
   EXPECT_NE(joined.find("--iterations 3"), std::string::npos) << joined;
+  EXPECT_FALSE(first.contains("intermediate"));
+  // The stages that read what an earlier stage may remove name it and its producer.
+  for (const auto& stage : run["stages"]) {
+    if (stage["stage"] == "annotate") {
+      EXPECT_EQ(stage["intermediate"]["dir"], "R/tiny/svoi/seed_3/segmentation");
+      EXPECT_EQ(stage["intermediate"]["producer"], "segment");
+      EXPECT_EQ(stage["intermediate"]["removed"], false);  // annotate: {} keeps it
+    }
+    if (stage["stage"] == "fuse") {
+      EXPECT_EQ(stage["intermediate"]["dir"], "R/tiny/svoi/seed_3/clouds");
+      EXPECT_EQ(stage["intermediate"]["producer"], "annotate");
+    }
+  }
   EXPECT_FALSE(jobs.contains("report"));
+}
+
+// `check` runs each distinct stage command with --check-options: a bad value or a misspelt
+// option fails before any run, naming the file, the stage and the configuration, and nothing
+// is written; a good file passes.
+TEST(Experiment, CheckRefusesABadOptionBeforeAnyRun) {
+  TempDir dir;
+  const std::string bin =
+      std::string(" --bin ") + SEMEXP_BIN_DIR + " --runs-root " + (dir / "runs").string();
+  WriteText(dir / "good.yaml", Experiment(""));
+  const CommandResult good =
+      RunStage("semexp-experiment", "check " + (dir / "good.yaml").string() + bin);
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  // explore per configuration (2), the other five stages once: they differ only in --run.
+  EXPECT_NE(good.err.find("7 stage commands checked"), std::string::npos) << good.err;
+
+  std::string bad = Experiment("");
+  bad.replace(bad.find("fusion: max"), 11, "fusion: maximum");
+  WriteText(dir / "bad.yaml", bad);
+  const CommandResult r =
+      RunStage("semexp-experiment", "check " + (dir / "bad.yaml").string() + bin);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(testing::CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml: stages.fuse (configuration volumetric): semexp-fuse: usage: "
+                       "--fusion: maximum not in {max,bayes}"),
+            std::string::npos)
+      << r.err;
+  std::string misspelt = Experiment("");
+  misspelt.replace(misspelt.find("iterations: 3"), 13, "iteratons: 3");
+  WriteText(dir / "misspelt.yaml", misspelt);
+  const CommandResult m =
+      RunStage("semexp-experiment", "check " + (dir / "misspelt.yaml").string() + bin);
+  EXPECT_EQ(m.exit_code, 1);
+  EXPECT_NE(m.err.find("misspelt.yaml: stages.explore (configuration volumetric): "
+                       "semexp-explore: usage:"),
+            std::string::npos)
+      << m.err;
+  EXPECT_FALSE(fs::exists(dir / "runs"));
 }
 
 TEST(Experiment, BadFilesNameTheField) {
