@@ -12,7 +12,8 @@ DEPS := build-essential cmake ninja-build pkg-config \
         libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
         libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-onnx \
         libpng-dev liblzf-dev liblz4-dev libzstd-dev zlib1g-dev chromium fontconfig fonts-dejavu-core \
-        clang libclang-rt-14-dev
+        clang libclang-rt-14-dev \
+        snakemake slurm-wlm munge
 
 .PHONY: all deps configure build test paper compat demo clean format tidy bench
 
@@ -42,7 +43,8 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # The test suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (g++,
-# -O1 -g, own build dir; the bench stays out). Any report fails: UBSan does not recover, leaks are
+# -O1 -g, own build dir; the bench and the Slurm workflow test, label cluster, which runs the same
+# stages under Snakemake and Slurm, stay out). Any report fails: UBSan does not recover, leaks are
 # checked at exit (tests/sanitize/lsan.supp: third-party leaks only, each with its reason), and
 # every report, including one in a stage a test spawned and expected to fail, is written to
 # $(ASAN_BUILD)/sanitizer-logs/ with exit code 23 (not a stage's 1 or 2); any file there fails.
@@ -61,7 +63,8 @@ test-asan: deps
 	  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DSEMEXP_SANITIZE=ON
 	$(ASAN_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@rm -rf $(ASAN_LOGS) && mkdir -p $(ASAN_LOGS)
-	@status=0; $(ASAN_LOGGED) ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) || status=1; \
+	@status=0; $(ASAN_LOGGED) ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -LE cluster \
+	  || status=1; \
 	if [ -n "$$(ls -A $(ASAN_LOGS))" ]; then \
 	  for f in $(ASAN_LOGS)/*; do echo "== $$f"; cat "$$f"; done; \
 	  echo "semexp: test-asan: $$(ls $(ASAN_LOGS) | wc -l) sanitizer report(s) in $(ASAN_LOGS)"; \

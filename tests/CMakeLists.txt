@@ -20,7 +20,7 @@ function(semexp_test name)
 endfunction()
 
 foreach(module core db io world render segmentation cloud map planner metrics plot report
-    import audit stages layers bench)
+    import audit stages layers bench cluster)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
