@@ -117,10 +117,10 @@ int64_t CountFiles(const fs::path& dir, const std::string& part) {
   return n;
 }
 
-// Polls until `visible()` (progress of a live process), then SIGKILLs `pid`. Fails when the
-// process ends first: the fixture must then give it more work. No fixed sleeps: the kill follows
-// observed progress, however fast or slow the machine.
-void KillWhenVisible(pid_t pid, const std::function<bool()>& visible) {
+// Polls until `visible()` (progress of a live process). Fails when the process ends first: the
+// fixture must then give it more work. No fixed sleeps: what follows comes after observed
+// progress, however fast or slow the machine.
+void WaitUntilVisible(pid_t pid, const std::function<bool()>& visible) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
   while (!visible()) {
     int code = 0;
@@ -129,10 +129,32 @@ void KillWhenVisible(pid_t pid, const std::function<bool()>& visible) {
     ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no progress seen";
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+}
+
+// Waits until `visible()`, then SIGKILLs `pid`.
+void KillWhenVisible(pid_t pid, const std::function<bool()>& visible) {
+  WaitUntilVisible(pid, visible);
   // Stopped first so what the test saw is the state it kills in.
   ASSERT_EQ(::kill(pid, SIGSTOP), 0);
   ASSERT_EQ(::kill(pid, SIGKILL), 0);
   EXPECT_EQ(testing::WaitExit(pid), -SIGKILL);
+}
+
+// A copy of a finished run, what it held, and semexp-explore (seed 1) started on it.
+struct ExploreOnCopy {
+  fs::path run;
+  std::map<std::string, std::string> before;       // its published files
+  std::map<std::string, std::string> data_before;  // its run.db data
+  pid_t pid = 0;
+};
+ExploreOnCopy StartExploreOnCopy(const fs::path& finished, const fs::path& work) {
+  ExploreOnCopy e;
+  e.run = work / "run";
+  fs::copy(finished, e.run, fs::copy_options::recursive);
+  e.before = Published(e.run);
+  e.data_before = testing::DataDigest(e.run / "run.db");
+  e.pid = testing::Spawn("semexp-explore", ExploreArgs(e.run, 1), work / "out", work / "err");
+  return e;
 }
 
 class Kill : public ::testing::Test {
@@ -205,27 +227,15 @@ TEST_F(Kill, FuseKilledMidwayKeepsThePreviousMapAndTheRerunMatchesACleanRun) {
 // outputs stay as they were.
 TEST_F(Kill, ExploreTerminatedMidwayRecordsItselfInterruptedAndLeavesNoStaging) {
   TempDir work;
-  const fs::path run = work / "run";
-  fs::copy(Dir() / "previous", run, fs::copy_options::recursive);
-  const auto before = Published(run);
-  const auto data_before = testing::DataDigest(run / "run.db");
-
-  const pid_t pid =
-      testing::Spawn("semexp-explore", ExploreArgs(run, 1), work / "out", work / "err");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-  while (CountFiles(run, ".flight.tmp-") < 16 * 2) {
-    int code = 0;
-    ASSERT_FALSE(testing::Ended(pid, &code)) << "explore ended (exit " << code << ") too soon";
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no progress seen";
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  EXPECT_EQ(testing::WaitExit(pid), 128 + SIGTERM);
-  EXPECT_FALSE(HasTemporary(run));
-  EXPECT_EQ(testing::TreeDiff(before, Published(run)), std::vector<std::string>{});
-  EXPECT_EQ(testing::DataDigest(run / "run.db"), data_before) << "the planner log changed";
-  EXPECT_EQ(Statuses(run, "explore"), (std::vector<std::string>{"ok", "interrupted"}));
-  db::Database database = db::Database::Open(run / "run.db");
+  const ExploreOnCopy e = StartExploreOnCopy(Dir() / "previous", work.path());
+  WaitUntilVisible(e.pid, [&] { return CountFiles(e.run, ".flight.tmp-") >= 16 * 2; });
+  ASSERT_EQ(::kill(e.pid, SIGTERM), 0);
+  EXPECT_EQ(testing::WaitExit(e.pid), 128 + SIGTERM);
+  EXPECT_FALSE(HasTemporary(e.run));
+  EXPECT_EQ(testing::TreeDiff(e.before, Published(e.run)), std::vector<std::string>{});
+  EXPECT_EQ(testing::DataDigest(e.run / "run.db"), e.data_before) << "the planner log changed";
+  EXPECT_EQ(Statuses(e.run, "explore"), (std::vector<std::string>{"ok", "interrupted"}));
+  db::Database database = db::Database::Open(e.run / "run.db");
   auto q = database.Prepare(
       "SELECT error FROM stage_runs WHERE stage = 'explore' ORDER BY id DESC LIMIT 1");
   ASSERT_TRUE(q.Step());
@@ -236,13 +246,11 @@ TEST_F(Kill, ExploreTerminatedMidwayRecordsItselfInterruptedAndLeavesNoStaging) 
 
 TEST_F(Kill, ExploreKilledMidwayKeepsThePreviousFlightAndPlannerLog) {
   TempDir work;
-  const fs::path run = work / "run";
-  fs::copy(Dir() / "previous", run, fs::copy_options::recursive);
-  const auto before = Published(run);
-  const auto data_before = testing::DataDigest(run / "run.db");
-
-  const pid_t pid =
-      testing::Spawn("semexp-explore", ExploreArgs(run, 1), work / "out", work / "err");
+  const ExploreOnCopy e = StartExploreOnCopy(Dir() / "previous", work.path());
+  const fs::path& run = e.run;
+  const auto& before = e.before;
+  const auto& data_before = e.data_before;
+  const pid_t pid = e.pid;
   // Midway: the take-off turn (12 views) and 4 planning iterations rendered into the staging dir.
   KillWhenVisible(pid, [&] {
     return RunningProgress(run, "explore", "SELECT ?").first != 0 &&
