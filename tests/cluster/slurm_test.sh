@@ -132,7 +132,7 @@ stages:
   render: {width: 320, height: 240, snapshots: false}
 configurations:
   - {name: volumetric, explore: {utility: volumetric}}
-  - {name: svoi, explore: {utility: svoi, iterations: 40}}
+  - {name: svoi, explore: {utility: svoi, iterations: 60, width: 320, height: 240}}
 EOF
 # Snakemake 7.21 sleeps 10 s between rounds of cluster status checks, 1 s when CI=true (its
 # own switch, read nowhere else): the test's 29 short jobs would otherwise wait ~10 s each.
@@ -166,7 +166,7 @@ for _ in $(seq 600); do
   sleep 0.1
 done
 [ "$running" = 1 ] || fail "explore of $victim never ran"
-sleep 0.5  # mid-stage: a few frames into its 40 iterations
+sleep 0.3  # mid-stage: a few frames into its 60 iterations (about 4 s at 320 x 240)
 job=$(squeue -h -n semexp-explore-tiny-svoi-2 -o %i)
 [ -n "$job" ] || fail "no Slurm job for explore of $victim"
 scancel "$job"
