@@ -353,10 +353,6 @@ std::string WithInput(const ExperimentRun& run, const StageCommand& cmd, const f
   return line + CommandLine(bin, cmd);
 }
 
-}  // namespace
-
-namespace {
-
 // The first line `line` prints (stdout and stderr) and its exit status.
 std::pair<int, std::string> RunForStatus(const std::string& line) {
   FILE* pipe = popen((line + " 2>&1").c_str(), "r");
@@ -378,8 +374,6 @@ void CheckCommand(const fs::path& file, const std::string& where, const std::str
               message.empty() ? "exit status " + std::to_string(status) : message);
 }
 
-}  // namespace
-
 // `cmd` without its run directory: runs whose commands differ only there check once.
 std::string WithoutRunDir(const StageCommand& cmd) {
   std::string key = cmd.stage;
@@ -392,6 +386,8 @@ std::string WithoutRunDir(const StageCommand& cmd) {
   }
   return key;
 }
+
+}  // namespace
 
 size_t CheckCommands(const std::vector<Experiment>& experiments, const GenerateOptions& options) {
   size_t checked = 0;
