@@ -29,11 +29,8 @@ VoxelTruth TruthAt(const world::World& world, const MapGrid& grid, const VoxelKe
   if (!truth.in_bounds) return truth;  // BuildGroundTruth knows nothing outside its grid
   const Eigen::Vector3d centre = grid.Centre(key);
   for (const world::Object& object : world.objects) {
-    for (const world::Part& part : object.parts) {
-      if (metrics::IsSurfaceVoxel(part, centre, grid.resolution())) {
-        truth.surface_of.push_back(&object);
-        break;
-      }
+    if (metrics::IsSurfaceVoxel(object, centre, grid.resolution())) {
+      truth.surface_of.push_back(&object);
     }
   }
   if (truth.surface_of.empty()) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "pipeline/metrics/voxel_shape.h"
+
 namespace semexp::metrics {
 namespace {
 
@@ -56,20 +58,10 @@ Eigen::Vector3d VoxelGrid::Centre(uint64_t i) const {
   return c;
 }
 
-bool IsSurfaceVoxel(const world::Part& part, const Eigen::Vector3d& centre_W, double resolution) {
-  const double h = 0.5 * resolution + GroundTruth::kSurfaceSlack;
-  bool inside = false;
-  bool outside = false;
-  for (int dx = -1; dx <= 1; ++dx) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dz = -1; dz <= 1; ++dz) {
-        const Eigen::Vector3d p = centre_W + h * Eigen::Vector3d(dx, dy, dz);
-        (part.Contains(p) ? inside : outside) = true;
-        if (inside && outside) return true;
-      }
-    }
-  }
-  return false;
+bool IsSurfaceVoxel(const world::Object& object, const Eigen::Vector3d& centre_W,
+                    double resolution) {
+  return ObjectSolid(object).CubeCrossesSurface(centre_W,
+                                                0.5 * resolution + GroundTruth::kSurfaceSlack);
 }
 
 GroundTruth BuildGroundTruth(const world::World& world, double resolution) {
@@ -81,25 +73,20 @@ GroundTruth BuildGroundTruth(const world::World& world, double resolution) {
       parts.push_back({&part, static_cast<uint32_t>(o), part.Bounds()});
     }
   }
+  const std::vector<ObjectSolid> solids(world.objects.begin(), world.objects.end());
   gt.object_surface_voxels.assign(world.objects.size(), 0);
   const uint64_t n = gt.grid.size();
   gt.observable.assign(n, 1);
   gt.surface_begin.reserve(n + 1);
   gt.surface_begin.push_back(0);
-  const double margin = resolution;  // > half the grown cube's diagonal / sqrt(3)
+  const double margin = resolution;  // > the grown cube's half edge, per axis
   for (uint64_t i = 0; i < n; ++i) {
     const Eigen::Vector3d c = gt.grid.Centre(i);
-    // Surface objects, each listed once.
-    for (const PartRef& ref : parts) {
-      const size_t begin = gt.surface_begin.back();
-      bool listed = false;
-      for (size_t k = begin; k < gt.surface_objects.size(); ++k) {
-        listed = listed || gt.surface_objects[k] == ref.object;
-      }
-      if (listed || !Near(ref.bounds, c, margin)) continue;
-      if (IsSurfaceVoxel(*ref.part, c, resolution)) {
-        gt.surface_objects.push_back(ref.object);
-        ++gt.object_surface_voxels[ref.object];
+    for (uint32_t o = 0; o < world.objects.size(); ++o) {
+      if (!Near(solids[o].bounds(), c, margin)) continue;
+      if (solids[o].CubeCrossesSurface(c, 0.5 * resolution + GroundTruth::kSurfaceSlack)) {
+        gt.surface_objects.push_back(o);
+        ++gt.object_surface_voxels[o];
       }
     }
     gt.surface_begin.push_back(static_cast<uint32_t>(gt.surface_objects.size()));

@@ -28,10 +28,11 @@ struct VoxelGrid {
 
 // Ground truth of a world voxelised on a grid, computed once per run.
 //
-// Surface voxel of an object: a voxel whose cube, grown by kSurfaceSlack on every side, holds
-// both a point inside and a point outside one of the object's parts, judged on the cube's 27
-// sample points (corners, edge and face midpoints, centre). The slack makes a face lying exactly
-// on a voxel boundary count the voxels on both sides (a depth point there can fall in either).
+// Surface voxel of an object: a voxel whose cube, grown by kSurfaceSlack on every side, intersects
+// the boundary of the object's solid, the union of its parts (voxel_shape.h): thin parts (a
+// 5 cm chair leg) count wherever they pass, faces where two parts of one object meet inside it
+// do not. The slack makes a face lying exactly on a voxel boundary count the voxels on both
+// sides (a depth point there can fall in either).
 //
 // Observable voxel: any voxel of the grid except those strictly inside the world's solids, i.e.
 // whose centre and all 6 face-neighbour centres lie inside some object (wall, floor and
@@ -55,8 +56,9 @@ struct GroundTruth {
   }
 };
 
-// Whether the cube of edge `resolution` centred at `centre_W` is a surface voxel of `part`.
-bool IsSurfaceVoxel(const world::Part& part, const Eigen::Vector3d& centre_W, double resolution);
+// Whether the voxel of edge `resolution` centred at `centre_W` is a surface voxel of `object`.
+bool IsSurfaceVoxel(const world::Object& object, const Eigen::Vector3d& centre_W,
+                    double resolution);
 
 // Voxelises `world` over its bounds box at `resolution`.
 GroundTruth BuildGroundTruth(const world::World& world, double resolution);

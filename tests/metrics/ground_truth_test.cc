@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "pipeline/metrics/voxel_shape.h"
 #include "tests/metrics/test_world.h"
 
 namespace semexp::metrics {
@@ -17,6 +20,120 @@ uint64_t IndexOf(const VoxelGrid& grid, const Eigen::Vector3d& c) {
   }
   ADD_FAILURE() << "no voxel at " << c.transpose();
   return 0;
+}
+
+// One object of class 1 made of `parts`.
+world::Object ObjectOf(std::vector<world::Part> parts) {
+  world::Object object;
+  object.name = object.class_name = "thing";
+  object.class_id = 1;
+  object.instance_id = 1;
+  object.parts = std::move(parts);
+  return object;
+}
+
+world::Part CylinderPart(const Eigen::Vector3d& centre, double radius, double height) {
+  world::Part part;
+  part.shape = world::Shape::kCylinder;
+  part.radius = radius;
+  part.height = height;
+  part.T_W_P.translation() = centre;
+  return part;
+}
+
+world::Part SpherePart(const Eigen::Vector3d& centre, double radius) {
+  world::Part part;
+  part.shape = world::Shape::kSphere;
+  part.radius = radius;
+  part.T_W_P.translation() = centre;
+  return part;
+}
+
+// The box [lo, hi] as a closed mesh of 12 triangles, outward-facing.
+world::Part BoxMeshPart(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  world::Part part;
+  part.shape = world::Shape::kMesh;
+  for (int i = 0; i < 8; ++i) {
+    part.mesh_vertices.emplace_back((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(),
+                                    (i & 4) ? hi.z() : lo.z());
+  }
+  part.mesh_triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                         {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return part;
+}
+
+world::World WorldWith(world::Object object) {
+  world::World w = EmptyWorld(-1, 3);
+  w.objects.push_back(std::move(object));
+  return w;
+}
+
+TEST(GroundTruth, AThinCylinderCountsWhereverItPasses) {
+  // A 5 cm leg (r 0.025) whose axis (0.03, 0.07) lies 0.028 m from its voxels' centre line:
+  // no sample of a 27-point test falls in it, yet it passes through the 5 voxels of column
+  // x, y in [0, 0.1] from z = 0.02 to 0.48, and through no other (its nearest other faces are
+  // 0.03 m away, beyond the radius and the slack).
+  const GroundTruth gt =
+      BuildGroundTruth(WorldWith(ObjectOf({CylinderPart({0.03, 0.07, 0.25}, 0.025, 0.46)})), 0.1);
+  EXPECT_EQ(gt.object_surface_voxels[0], 5U);
+  for (double z : {0.05, 0.15, 0.25, 0.35, 0.45}) {
+    EXPECT_EQ(gt.SurfaceObjects(IndexOf(gt.grid, {0.05, 0.05, z})).size(), 1U) << z;
+  }
+  EXPECT_TRUE(gt.SurfaceObjects(IndexOf(gt.grid, {0.05, 0.15, 0.25})).empty());
+}
+
+TEST(GroundTruth, ACylinderOnAVoxelEdgeCountsFourColumns) {
+  // Axis on the edge x = y = 0.1 shared by four columns, z 0.02 .. 0.18 (two voxels high).
+  const GroundTruth gt =
+      BuildGroundTruth(WorldWith(ObjectOf({CylinderPart({0.1, 0.1, 0.1}, 0.025, 0.16)})), 0.1);
+  EXPECT_EQ(gt.object_surface_voxels[0], 4U * 2U);
+}
+
+TEST(GroundTruth, TouchingBoxesOfOneObjectHaveNoInnerFace) {
+  // [0.1, 1.25] and [1.25, 2.4] along x, both [0.1, 1.4] in y and z, at 0.5 m: the union touches
+  // 5 x 3 x 3 voxels; 3 x 1 x 1 of them (x 0.5 .. 2, y and z 0.5 .. 1) lie wholly inside it.
+  // The middle one is cut by the face x = 1.25 the two boxes share, which is not a surface.
+  const GroundTruth gt = BuildGroundTruth(
+      WorldWith(ObjectOf({testing::BoxPart({0.1, 0.1, 0.1}, {1.25, 1.4, 1.4}),
+                          testing::BoxPart({1.25, 0.1, 0.1}, {2.4, 1.4, 1.4})})),
+      0.5);
+  EXPECT_EQ(gt.object_surface_voxels[0], 45U - 3U);
+  EXPECT_TRUE(gt.SurfaceObjects(IndexOf(gt.grid, {1.25, 0.75, 0.75})).empty());
+}
+
+TEST(GroundTruth, OverlappingBoxesOfOneObjectHaveNoInnerFace) {
+  // The same union as overlapping boxes [0.1, 1.6] and [0.9, 2.4]: the same 42 voxels.
+  const GroundTruth gt = BuildGroundTruth(
+      WorldWith(ObjectOf({testing::BoxPart({0.1, 0.1, 0.1}, {1.6, 1.4, 1.4}),
+                          testing::BoxPart({0.9, 0.1, 0.1}, {2.4, 1.4, 1.4})})),
+      0.5);
+  EXPECT_EQ(gt.object_surface_voxels[0], 42U);
+}
+
+TEST(GroundTruth, AMeshBoxHasTheSurfaceOfTheBox) {
+  // The box of SurfaceVoxelsOfA2x1x1BoxAtResolution05 as 12 triangles: 5 x 3 x 3 - 3.
+  const GroundTruth gt = BuildGroundTruth(
+      WorldWith(ObjectOf({BoxMeshPart({0.1, 0.1, 0.1}, {2.1, 1.1, 1.1})})), 0.5);
+  EXPECT_EQ(gt.object_surface_voxels[0], 42U);
+  EXPECT_TRUE(gt.SurfaceObjects(IndexOf(gt.grid, {0.75, 0.75, 0.75})).empty());
+}
+
+TEST(GroundTruth, ASphereReachesTheFaceNeighboursOnly) {
+  // r 0.6 about the centre (0.5, 0.5, 0.5) of a 1 m voxel: 0.5 m to its 6 face neighbours,
+  // 0.707 m to the edge neighbours; the centre voxel's corners (0.866 m) lie outside.
+  const GroundTruth gt =
+      BuildGroundTruth(WorldWith(ObjectOf({SpherePart({0.5, 0.5, 0.5}, 0.6)})), 1.0);
+  EXPECT_EQ(gt.object_surface_voxels[0], 7U);
+}
+
+TEST(SolidDistance, PerShape) {
+  EXPECT_DOUBLE_EQ(SolidDistance(testing::BoxPart({0, 0, 0}, {1, 1, 1}), {2, 1, 1}), 1.0);
+  EXPECT_DOUBLE_EQ(SolidDistance(testing::BoxPart({0, 0, 0}, {1, 1, 1}), {2, 2, 1}), std::sqrt(2.0));
+  EXPECT_DOUBLE_EQ(SolidDistance(CylinderPart({0, 0, 0}, 0.5, 2), {0, 1.5, 0}), 1.0);
+  EXPECT_DOUBLE_EQ(SolidDistance(CylinderPart({0, 0, 0}, 0.5, 2), {0, 0.5, 2}), 1.0);
+  EXPECT_DOUBLE_EQ(SolidDistance(SpherePart({1, 0, 0}, 0.5), {3, 0, 0}), 1.5);
+  EXPECT_NEAR(SolidDistance(BoxMeshPart({0, 0, 0}, {1, 1, 1}), {2, 2, 1}), std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(SolidDistance(BoxMeshPart({0, 0, 0}, {1, 1, 1}), {0.5, 0.5, 0.5}), 0.0);
 }
 
 TEST(VoxelGrid, CentresInTheBox) {

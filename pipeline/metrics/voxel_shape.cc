@@ -1,0 +1,180 @@
+#include "pipeline/metrics/voxel_shape.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace semexp::metrics {
+namespace {
+
+constexpr int kMaxDepth = 5;  // cells of 1/32 of the cube's edge
+constexpr double kSqrt3 = 1.7320508075688772;
+
+// Closest point of triangle abc to p (regions of the triangle's Voronoi diagram).
+Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  }
+  const double denom = 1 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Distance from p_P (part frame) to the nearest triangle of a mesh part.
+double MeshSurfaceDistance(const world::Part& part, const Eigen::Vector3d& p_P) {
+  double best = INFINITY;
+  for (const Eigen::Vector3i& t : part.mesh_triangles) {
+    const Eigen::Vector3d q =
+        ClosestOnTriangle(p_P, part.mesh_vertices[static_cast<size_t>(t[0])],
+                          part.mesh_vertices[static_cast<size_t>(t[1])],
+                          part.mesh_vertices[static_cast<size_t>(t[2])]);
+    best = std::min(best, (q - p_P).norm());
+  }
+  return best;
+}
+
+Eigen::Vector3d Corner(const Eigen::Vector3d& centre, double half, int i) {
+  return centre + half * Eigen::Vector3d((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1);
+}
+
+// Whether the cell's centre or one of its corners satisfies `test`.
+template <typename Test>
+bool AnySample(const Eigen::Vector3d& centre, double half, Test test) {
+  if (test(centre)) return true;
+  for (int i = 0; i < 8; ++i) {
+    if (test(Corner(centre, half, i))) return true;
+  }
+  return false;
+}
+
+// Distance from the AABB `box` to p (0 inside it).
+double BoxDistance(const world::Aabb& box, const Eigen::Vector3d& p) {
+  return (box.min - p).cwiseMax(p - box.max).cwiseMax(0.0).norm();
+}
+
+bool ContainsLocal(const world::Part& part, const Eigen::Vector3d& p) {
+  switch (part.shape) {
+    case world::Shape::kBox:
+      return (p.cwiseAbs().array() <= 0.5 * part.size.array()).all();
+    case world::Shape::kCylinder:
+      return std::abs(p.z()) <= 0.5 * part.height &&
+             p.head<2>().squaredNorm() <= part.radius * part.radius;
+    case world::Shape::kSphere:
+      return p.squaredNorm() <= part.radius * part.radius;
+    case world::Shape::kMesh:
+      return part.Contains(part.T_W_P * p);
+  }
+  return false;
+}
+
+double DistanceLocal(const world::Part& part, const Eigen::Vector3d& p) {
+  switch (part.shape) {
+    case world::Shape::kBox:
+      return (p.cwiseAbs() - 0.5 * part.size).cwiseMax(0.0).norm();
+    case world::Shape::kCylinder: {
+      const double radial = std::max(p.head<2>().norm() - part.radius, 0.0);
+      const double axial = std::max(std::abs(p.z()) - 0.5 * part.height, 0.0);
+      return std::hypot(radial, axial);
+    }
+    case world::Shape::kSphere:
+      return std::max(p.norm() - part.radius, 0.0);
+    case world::Shape::kMesh:
+      return ContainsLocal(part, p) ? 0.0 : MeshSurfaceDistance(part, p);
+  }
+  return INFINITY;
+}
+
+// The cube (centre c_P and half edge `half` in W, axes the columns of R_P_W) in the part.
+bool ContainsCubeLocal(const world::Part& part, const Eigen::Vector3d& c_P,
+                       const Eigen::Matrix3d& R_P_W, double half) {
+  if (part.shape == world::Shape::kMesh) {
+    // A cube around an inside centre lies inside when no triangle comes nearer than its corners.
+    return ContainsLocal(part, c_P) && MeshSurfaceDistance(part, c_P) > half * kSqrt3;
+  }
+  for (int i = 0; i < 8; ++i) {  // convex: the cube is the hull of its corners
+    const Eigen::Vector3d offset_W = Corner(Eigen::Vector3d::Zero(), half, i);
+    if (!ContainsLocal(part, c_P + R_P_W * offset_W)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double SolidDistance(const world::Part& part, const Eigen::Vector3d& p_W) {
+  return DistanceLocal(part, part.T_W_P.inverse() * p_W);
+}
+
+bool PartContainsCube(const world::Part& part, const Eigen::Vector3d& centre_W, double half) {
+  const Transform T_P_W = part.T_W_P.inverse();
+  return ContainsCubeLocal(part, T_P_W * centre_W, T_P_W.linear(), half);
+}
+
+ObjectSolid::ObjectSolid(const world::Object& object) {
+  for (const world::Part& part : object.parts) {
+    parts_.push_back({&part, part.T_W_P.inverse(), part.Bounds()});
+    bounds_.Extend(parts_.back().bounds.min);
+    bounds_.Extend(parts_.back().bounds.max);
+  }
+}
+
+bool ObjectSolid::Contains(const Eigen::Vector3d& p_W) const {
+  for (const PreparedPart& p : parts_) {
+    if (p.bounds.Contains(p_W) && ContainsLocal(*p.part, p.T_P_W * p_W)) return true;
+  }
+  return false;
+}
+
+// Whether the cell holds a point of the solid.
+bool ObjectSolid::HoldsSolid(const Eigen::Vector3d& c_W, double half, int depth) const {
+  const double reach = half * kSqrt3;  // the cell lies in the ball of this radius
+  bool near = false;
+  for (const PreparedPart& p : parts_) {
+    if (BoxDistance(p.bounds, c_W) > reach) continue;
+    const double d = DistanceLocal(*p.part, p.T_P_W * c_W);
+    if (d == 0) return true;
+    near = near || d <= reach;
+  }
+  if (!near) return false;
+  if (depth == kMaxDepth) {
+    return AnySample(c_W, half, [&](const Eigen::Vector3d& q) { return Contains(q); });
+  }
+  for (int i = 0; i < 8; ++i) {
+    if (HoldsSolid(Corner(c_W, 0.5 * half, i), 0.5 * half, depth + 1)) return true;
+  }
+  return false;
+}
+
+// Whether the cell holds a point outside the solid.
+bool ObjectSolid::HoldsOutside(const Eigen::Vector3d& c_W, double half, int depth) const {
+  for (const PreparedPart& p : parts_) {
+    if (!p.bounds.Contains(c_W)) continue;  // a part holding the cell holds its centre
+    if (ContainsCubeLocal(*p.part, p.T_P_W * c_W, p.T_P_W.linear(), half)) return false;
+  }
+  if (!Contains(c_W)) return true;
+  if (depth == kMaxDepth) {
+    return AnySample(c_W, half, [&](const Eigen::Vector3d& q) { return !Contains(q); });
+  }
+  for (int i = 0; i < 8; ++i) {
+    if (HoldsOutside(Corner(c_W, 0.5 * half, i), 0.5 * half, depth + 1)) return true;
+  }
+  return false;
+}
+
+bool ObjectSolid::CubeCrossesSurface(const Eigen::Vector3d& centre_W, double half) const {
+  return HoldsSolid(centre_W, half, 0) && HoldsOutside(centre_W, half, 0);
+}
+
+}  // namespace semexp::metrics

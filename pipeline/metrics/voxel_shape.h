@@ -1,0 +1,51 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "pipeline/world/world.h"
+
+namespace semexp::metrics {
+
+// Where a voxel's cube meets an object's solid (the union of its parts), by exact per-shape
+// distance and containment tests refined by subdividing the cube near the boundary.
+//
+// A cube is a surface cube of an object when it holds a point of the solid and a point outside
+// it, i.e. when it intersects the solid's boundary (the cube is connected). Both halves are
+// decided exactly by one part where one part suffices: a cube lies in a convex part (box,
+// cylinder, sphere) exactly when its 8 corners do, and it misses a part when the part is farther
+// from its centre than its half diagonal. Only cubes that no single part decides (a face shared by
+// two parts, a thin part passing just by a corner) are split into 8, down to cells of 1/32 of the
+// cube's edge, whose centre and 8 corners then stand for them.
+
+// Euclidean distance from p_W to the part's solid (0 inside). Meshes: to the nearest triangle.
+double SolidDistance(const world::Part& part, const Eigen::Vector3d& p_W);
+
+// Whether the axis-aligned cube of half edge `half` centred at `centre_W` lies in the part's solid.
+bool PartContainsCube(const world::Part& part, const Eigen::Vector3d& centre_W, double half);
+
+// An object's solid prepared for many cube tests: each part with its inverse pose and bounds.
+class ObjectSolid {
+ public:
+  explicit ObjectSolid(const world::Object& object);
+
+  // Whether the cube of half edge `half` centred at `centre_W` intersects the solid's boundary.
+  bool CubeCrossesSurface(const Eigen::Vector3d& centre_W, double half) const;
+  // The world bounds of all parts.
+  const world::Aabb& bounds() const { return bounds_; }
+
+ private:
+  struct PreparedPart {
+    const world::Part* part;
+    Transform T_P_W;
+    world::Aabb bounds;
+  };
+  bool Contains(const Eigen::Vector3d& p_W) const;
+  bool HoldsSolid(const Eigen::Vector3d& c_W, double half, int depth) const;
+  bool HoldsOutside(const Eigen::Vector3d& c_W, double half, int depth) const;
+
+  std::vector<PreparedPart> parts_;
+  world::Aabb bounds_;
+};
+
+}  // namespace semexp::metrics
