@@ -1,5 +1,5 @@
 -- semexp run.db schema.
--- semexp-run-db-version: 1
+-- semexp-run-db-version: 2
 --
 -- The version above is what semexp stores in PRAGMA user_version after applying this file to an
 -- empty database (the build checks it against kSchemaVersion). This file sets no pragmas itself,
@@ -132,7 +132,9 @@ CREATE TABLE iteration_metrics (
   unknown             INTEGER NOT NULL,
   label_accuracy      REAL,                 -- labelled voxels whose class matches ground truth,
                                             --   fraction; NULL without ground truth
-  stage_run_id        INTEGER NOT NULL REFERENCES stage_runs (id) ON DELETE CASCADE
+  stage_run_id        INTEGER NOT NULL REFERENCES stage_runs (id) ON DELETE CASCADE,
+  coverage_box        REAL                  -- (free + occupied) / all voxels of the world's
+                                            --   coverage_box; NULL when it declares none
 ) STRICT;
 
 -- Per-class metrics after each iteration.

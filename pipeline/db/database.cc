@@ -19,7 +19,10 @@ static_assert(generated::kRunDbSqlVersion == kSchemaVersion,
 
 // migrations[i] upgrades version i + 1 to i + 2. Append here when kSchemaVersion grows, and
 // update schemas/run_db.sql to the new full schema (fresh databases never run migrations).
-constexpr std::array<std::string_view, kSchemaVersion - 1> kMigrations{};
+constexpr std::array<std::string_view, kSchemaVersion - 1> kMigrations{
+    // 2: coverage of the world's coverage_box.
+    "ALTER TABLE iteration_metrics ADD COLUMN coverage_box REAL;",
+};
 
 constexpr int kBusyTimeoutMs = 10000;
 constexpr size_t kContextChars = 60;

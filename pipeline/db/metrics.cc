@@ -16,6 +16,7 @@ IterationMetricsRow IterationFrom(const Statement& q) {
   r.occupied_high_conf = q.Int64(6);
   r.unknown = q.Int64(7);
   if (!q.IsNull(8)) r.label_accuracy = q.Double(8);
+  if (!q.IsNull(9)) r.coverage_box = q.Double(9);
   return r;
 }
 
@@ -55,7 +56,7 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
   auto it = db.Prepare(
       "INSERT INTO iteration_metrics (iteration, coverage_bounds, coverage_observable, free,"
       " occupied_unlabelled, occupied_low_conf, occupied_high_conf, unknown, label_accuracy,"
-      " stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?)");
+      " coverage_box, stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
   auto cl = db.Prepare(
       "INSERT INTO class_metrics (iteration, class_id, occupied_voxels, iou, stage_run_id)"
       " VALUES (?,?,?,?,?)");
@@ -69,7 +70,8 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
   for (const ObjectMetricsRow& o : tables.object_rows) objects[o.iteration].push_back(&o);
   for (const IterationMetricsRow& r : tables.iterations) {
     it.Run(r.iteration, r.coverage_bounds, r.coverage_observable, r.free, r.occupied_unlabelled,
-           r.occupied_low_conf, r.occupied_high_conf, r.unknown, r.label_accuracy, stage_run_id);
+           r.occupied_low_conf, r.occupied_high_conf, r.unknown, r.label_accuracy, r.coverage_box,
+           stage_run_id);
     for (const ClassMetricsRow* c : classes[r.iteration]) {
       cl.Run(c->iteration, c->class_id, c->occupied_voxels, c->iou, stage_run_id);
     }
@@ -118,7 +120,8 @@ MetricsTables ReadMetrics(Database& db) {
 std::vector<IterationMetricsRow> ReadIterationMetrics(Database& db) {
   auto q = db.Prepare(
       "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
-      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy FROM iteration_metrics"
+      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy, coverage_box"
+      " FROM iteration_metrics"
       " ORDER BY iteration");
   std::vector<IterationMetricsRow> rows;
   while (q.Step()) rows.push_back(IterationFrom(q));

@@ -33,6 +33,7 @@ struct IterationMetricsRow {
   int64_t occupied_high_conf = 0;
   int64_t unknown = 0;
   std::optional<double> label_accuracy;  // nullopt without ground truth
+  std::optional<double> coverage_box;    // nullopt when the world declares no coverage_box
   bool operator==(const IterationMetricsRow&) const = default;
 };
 

@@ -48,7 +48,7 @@ plot::Series SeriesOf(const Group& g, const MeanSeries& m, double y_max) {
 }  // namespace
 
 double CoveragePercent(const RunData& run, size_t index, const void* /*arg*/) {
-  return 100.0 * run.iterations[index].coverage_bounds;
+  return 100.0 * PaperCoverage(run.iterations[index]);
 }
 
 std::string GroupLabel(const Group& group) { return group.label; }
@@ -88,6 +88,8 @@ std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
                                               const std::vector<std::string>& classes) {
   std::vector<FigureRef> out;
   const bool any_interest = std::any_of(groups.begin(), groups.end(), HasInterest);
+  const std::string coverage_of =
+      groups.empty() ? "the bounds box" : groups.front().runs.front()->CoverageName();
   const bool several_seeds =
       std::any_of(groups.begin(), groups.end(), [](const Group& g) { return g.runs.size() > 1; });
   const std::string band = several_seeds ? " Bands: 95 % interval over seeds." : "";
@@ -124,8 +126,8 @@ std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
 
   coverage_plot("fig13_coverage", "Volumetric coverage", false);
   out.push_back({"Fig. 13", "fig13_coverage",
-                 "Volumetric coverage of the bounds box vs iteration, every configuration "
-                 "without an object of interest." +
+                 "Volumetric coverage of " + coverage_of +
+                     " vs iteration, every configuration without an object of interest." +
                      band});
   const char* panel = "abcdefghijklmnopqrstuvwxyz";
   for (size_t c = 0; c < classes.size(); ++c) {
@@ -138,8 +140,9 @@ std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
     coverage_plot("fig15_coverage_interest", "Volumetric coverage (with objects of interest)",
                   true);
     out.push_back({"Fig. 15", "fig15_coverage_interest",
-                   "Volumetric coverage vs iteration, all configurations including those with "
-                   "an object of interest." +
+                   "Volumetric coverage of " + coverage_of +
+                       " vs iteration, all configurations including those with an object of "
+                       "interest." +
                        band});
     std::set<std::string> interest;
     for (const Group& g : groups)

@@ -42,10 +42,15 @@ std::string Td(const std::string& s) { return "<td>" + HtmlEscape(s) + "</td>"; 
 std::string TableSection(const IndexPage& page) {
   bool any_ref = false;
   for (const Table4Row& r : page.table) any_ref = any_ref || r.reference.has_value();
+  bool any_box = false;
+  for (const Table4Row& r : page.table) any_box = any_box || r.coverage_of != "the bounds box";
   std::string h =
       "<h2 id=\"table4\">Table 4</h2>\n<table>\n<tr><th>configuration</th>"
-      "<th>seeds</th><th>coverage (%)</th><th>detected objects</th>"
+      "<th>seeds</th><th>" +
+      HtmlEscape(CoverageHeading(page.table)) +
+      "</th><th>detected objects</th>"
       "<th>sufficiently labelled</th>";
+  if (any_box) h += "<th>coverage of the bounds box (%)</th>";
   if (any_ref)
     h += "<th>paper: coverage (%)</th><th>paper: detected</th><th>paper: sufficient</th>";
   h += "</tr>\n";
@@ -55,6 +60,7 @@ std::string TableSection(const IndexPage& page) {
          Td(FormatSummary(r.coverage_percent, 1)) +
          Td(FormatSummary(r.detected, count_decimals) + " / " + std::to_string(r.objects)) +
          Td(FormatSummary(r.sufficiently_labelled, count_decimals));
+    if (any_box) h += Td(FormatSummary(r.coverage_bounds_percent, 1));
     if (any_ref) {
       if (r.reference) {
         h += Td(FormatFixed(r.reference->coverage_percent, 1)) +

@@ -77,18 +77,7 @@ void ReadFlips(db::Database& db, const LabelSet& labels, RunData& run) {
 }
 
 void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
-  for (const db::IterationMetricsRow& m : db::ReadIterationMetrics(db)) {
-    IterationRow r;
-    r.iteration = m.iteration;
-    r.coverage_bounds = m.coverage_bounds;
-    r.coverage_observable = m.coverage_observable;
-    r.free = m.free;
-    r.occupied_unlabelled = m.occupied_unlabelled;
-    r.occupied_low_conf = m.occupied_low_conf;
-    r.occupied_high_conf = m.occupied_high_conf;
-    r.unknown = m.unknown;
-    run.iterations.push_back(r);
-  }
+  run.iterations = db::ReadIterationMetrics(db);
   Require(!run.iterations.empty(), db_file, "iteration_metrics",
           "empty (run semexp-metrics first)");
 
@@ -136,6 +125,9 @@ void ReadFingerprints(db::Database& db, RunData& run) {
     const nlohmann::json w = nlohmann::json::parse(ReadFile(world), nullptr, false);
     run.world_name = w.is_object() ? JsonString(w, "name") : "";
     if (run.world_name.empty()) run.world_name = world.filename().string();
+    if (w.is_object() && w.contains("coverage_box") && w["coverage_box"].is_object()) {
+      run.coverage_box_name = JsonString(w["coverage_box"], "name");
+    }
   }
 }
 

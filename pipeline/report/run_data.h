@@ -9,23 +9,18 @@
 #include <string>
 #include <vector>
 
-namespace semexp::db {
-class Database;
-}
+#include "pipeline/db/metrics.h"
 
 namespace semexp::report {
 
-// One iteration's row of iteration_metrics.
-struct IterationRow {
-  int iteration = 0;
-  double coverage_bounds = 0;  // fraction
-  double coverage_observable = 0;
-  int64_t free = 0;
-  int64_t occupied_unlabelled = 0;
-  int64_t occupied_low_conf = 0;
-  int64_t occupied_high_conf = 0;
-  int64_t unknown = 0;
-};
+// One iteration's row of iteration_metrics (coverages are fractions).
+using IterationRow = db::IterationMetricsRow;
+
+// The coverage comparable to the paper's column: of the world's coverage_box when the run
+// measured one, else of the bounds box.
+inline double PaperCoverage(const IterationRow& row) {
+  return row.coverage_box.value_or(row.coverage_bounds);
+}
 
 // A ground-truth object's final state.
 struct ObjectRow {
@@ -75,6 +70,7 @@ struct RunData {
   std::string fusion;                    // fuse --fusion
   std::string world_name;                // the world's name ("" without a world)
   std::string world_sha256;              // sha256 of RUN/world.json ("" without one)
+  std::string coverage_box_name;         // the world's coverage_box name ("" without one)
   std::vector<IterationRow> iterations;  // ascending
   // Class name → occupied voxels per entry of `iterations` (0 where the class has no row).
   std::map<std::string, std::vector<int64_t>> class_voxels;
@@ -83,6 +79,12 @@ struct RunData {
   std::vector<Fingerprint> fingerprints;
   std::vector<std::filesystem::path> map_figures;  // RUN/figures/map.png, snapshot_*.png
   FlipStats flips;
+  // What PaperCoverage of this run's iterations is over.
+  std::string CoverageName() const {
+    return !iterations.empty() && iterations.back().coverage_box && !coverage_box_name.empty()
+               ? coverage_box_name
+               : "the bounds box";
+  }
   int detected() const;
   int sufficiently_labelled() const;
   // The row name in tables and legends: the configuration, with "(seed code)" for the authors'

@@ -10,6 +10,14 @@
 namespace semexp::report {
 namespace {
 
+// A CSV cell: quoted (RFC 4180) when it holds a comma, a quote or a line break.
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
 // Counts are integers for one seed, means with a decimal for several.
 std::string Count(const Summary& s, const std::string& pm = "±") {
   return FormatSummary(s, s.n > 1 ? 1 : 0, pm);
@@ -60,13 +68,16 @@ std::vector<Table4Row> BuildTable4(const std::vector<Group>& groups,
     row.slug = g.runs.front()->Slug();
     row.seeds = static_cast<int>(g.runs.size());
     row.objects = static_cast<int>(g.runs.front()->objects.size());
-    std::vector<double> coverage, detected, sufficient;
+    row.coverage_of = g.runs.front()->CoverageName();
+    std::vector<double> coverage, coverage_bounds, detected, sufficient;
     for (const RunData* run : g.runs) {
-      coverage.push_back(100.0 * run->iterations.back().coverage_bounds);
+      coverage.push_back(100.0 * PaperCoverage(run->iterations.back()));
+      coverage_bounds.push_back(100.0 * run->iterations.back().coverage_bounds);
       detected.push_back(run->detected());
       sufficient.push_back(run->sufficiently_labelled());
     }
     row.coverage_percent = Summarize(coverage);
+    row.coverage_bounds_percent = Summarize(coverage_bounds);
     row.detected = Summarize(detected);
     row.sufficiently_labelled = Summarize(sufficient);
     for (const ReferenceRow& ref : reference) {
@@ -107,12 +118,30 @@ std::vector<ReferenceRow> ReadReference(const fs::path& csv) {
   return rows;
 }
 
+std::string CoverageHeading(const std::vector<Table4Row>& rows) {
+  for (const Table4Row& r : rows) {
+    if (r.coverage_of != rows.front().coverage_of) return "coverage (%)";
+  }
+  if (rows.empty()) return "coverage (%)";
+  std::string heading = "coverage of ";
+  heading.append(rows.front().coverage_of).append(" (%)");
+  return heading;
+}
+
 std::string Table4Markdown(const std::vector<Table4Row>& rows) {
   bool any_reference = false;
-  for (const Table4Row& r : rows) any_reference = any_reference || r.reference.has_value();
-  std::string md =
-      "| configuration | seeds | coverage (%) | detected objects | sufficiently labelled |";
+  bool any_box = false;
+  for (const Table4Row& r : rows) {
+    any_reference = any_reference || r.reference.has_value();
+    any_box = any_box || r.coverage_of != "the bounds box";
+  }
+  std::string md = "| configuration | seeds | " + CoverageHeading(rows) +
+                   " | detected objects | sufficiently labelled |";
   std::string rule = "|---|---:|---:|---:|---:|";
+  if (any_box) {
+    md += " coverage of the bounds box (%) |";
+    rule += "---:|";
+  }
   if (any_reference) {
     md += " paper: coverage (%) | paper: detected | paper: sufficiently labelled |";
     rule += "---:|---:|---:|";
@@ -122,6 +151,7 @@ std::string Table4Markdown(const std::vector<Table4Row>& rows) {
     md += "| " + Name(r) + " | " + std::to_string(r.seeds) + " | " +
           FormatSummary(r.coverage_percent, 1) + " | " + Count(r.detected) + " / " +
           std::to_string(r.objects) + " | " + Count(r.sufficiently_labelled) + " |";
+    if (any_box) md.append(" ").append(FormatSummary(r.coverage_bounds_percent, 1)).append(" |");
     if (any_reference) {
       if (r.reference) {
         md += ' ';
@@ -156,14 +186,15 @@ std::string Table4Latex(const std::vector<Table4Row>& rows) {
 std::string Table4Csv(const std::vector<Table4Row>& rows) {
   std::string csv =
       "utility,coverage_percent,detected_objects,sufficiently_labelled,coverage_ci95,"
-      "detected_ci95,sufficiently_labelled_ci95,seeds,objects\n";
+      "detected_ci95,sufficiently_labelled_ci95,seeds,objects,coverage_of,coverage_bounds_percent\n";
   auto ci = [](const Summary& s) { return s.n > 1 ? FormatFixed(s.half_width, 4) : std::string(); };
   for (const Table4Row& r : rows) {
     const std::string& name = r.slug;
     csv += name + "," + FormatFixed(r.coverage_percent.mean, 4) + "," +
            FormatFixed(r.detected.mean, 4) + "," + FormatFixed(r.sufficiently_labelled.mean, 4) +
            "," + ci(r.coverage_percent) + "," + ci(r.detected) + "," + ci(r.sufficiently_labelled) +
-           "," + std::to_string(r.seeds) + "," + std::to_string(r.objects) + "\n";
+           "," + std::to_string(r.seeds) + "," + std::to_string(r.objects) + "," +
+           CsvField(r.coverage_of) + "," + FormatFixed(r.coverage_bounds_percent.mean, 4) + "\n";
   }
   return csv;
 }

@@ -27,7 +27,9 @@ struct Table4Row {
   std::string slug;   // RunData::Slug(): the CSV's utility column
   int seeds = 0;
   int objects = 0;           // ground-truth objects (of the first run)
-  Summary coverage_percent;  // final iteration's coverage of the bounds, %
+  Summary coverage_percent;  // final iteration's PaperCoverage, %
+  std::string coverage_of;   // what that is over (RunData::CoverageName of the first run)
+  Summary coverage_bounds_percent;  // final iteration's coverage of the bounds box, %
   Summary detected;          // objects detected at the final iteration
   Summary sufficiently_labelled;
   std::optional<ReferenceRow> reference;
@@ -44,8 +46,12 @@ std::string Table4Markdown(const std::vector<Table4Row>& rows);
 std::string Table4Latex(const std::vector<Table4Row>& rows);
 // Columns: utility, coverage_percent, detected_objects, sufficiently_labelled, then
 // coverage_ci95, detected_ci95, sufficiently_labelled_ci95 (95 % half-widths; empty for one
-// seed), seeds, objects.
+// seed), seeds, objects, coverage_of (what coverage_percent is over), coverage_bounds_percent.
 std::string Table4Csv(const std::vector<Table4Row>& rows);
+
+// The coverage column's heading: "coverage of NAME (%)" when every row's coverage is over the
+// same box, else "coverage (%)".
+std::string CoverageHeading(const std::vector<Table4Row>& rows);
 
 // `v` with `decimals` digits after the point ("%.*f").
 std::string FormatFixed(double v, int decimals);

@@ -27,6 +27,7 @@ namespace {
 struct IterationResult {
   int iteration = 0;
   double coverage_bounds = 0;
+  std::optional<double> coverage_box;  // of the world's coverage_box, when it declares one
   MapMetrics metrics;
 };
 
@@ -46,7 +47,7 @@ void WriteCsvs(const fs::path& dir, const std::vector<IterationResult>& results,
                const std::set<int>& classes, const world::World* world, const LabelSet& labels) {
   std::string it =
       "iteration,coverage_bounds,coverage_observable,free,occupied_unlabelled,"
-      "occupied_low_conf,occupied_high_conf,unknown,label_accuracy\n";
+      "occupied_low_conf,occupied_high_conf,unknown,label_accuracy,coverage_box\n";
   std::string cl = "iteration,class_id,class_name,occupied_voxels,iou\n";
   std::string ob =
       "iteration,object_id,name,class_id,surface_voxels,occupied_with_class,detected,"
@@ -58,7 +59,8 @@ void WriteCsvs(const fs::path& dir, const std::vector<IterationResult>& results,
           std::to_string(m.counts.free) + "," + std::to_string(m.counts.occupied_unlabelled) + "," +
           std::to_string(m.counts.occupied_low_confidence) + "," +
           std::to_string(m.counts.occupied_high_confidence) + "," +
-          std::to_string(m.counts.unknown) + "," + Num(m.label_accuracy) + "\n";
+          std::to_string(m.counts.unknown) + "," + Num(m.label_accuracy) + "," +
+          Num(r.coverage_box) + "\n";
     for (int c : classes) {
       const auto found = m.classes.find(c);
       const ClassMetrics cm = found == m.classes.end() ? ClassMetrics{} : found->second;
@@ -98,7 +100,8 @@ db::MetricsTables MetricsRows(const std::vector<IterationResult>& results,
                             static_cast<int64_t>(m.counts.occupied_unlabelled),
                             static_cast<int64_t>(m.counts.occupied_low_confidence),
                             static_cast<int64_t>(m.counts.occupied_high_confidence),
-                            static_cast<int64_t>(m.counts.unknown), m.label_accuracy});
+                            static_cast<int64_t>(m.counts.unknown), m.label_accuracy,
+                            r.coverage_box});
     for (int c : classes) {
       const auto found = m.classes.find(c);
       const ClassMetrics cm = found == m.classes.end() ? ClassMetrics{} : found->second;
@@ -188,6 +191,10 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
     r.iteration = iteration;
     r.metrics = Measure(t, gt, world.get(), options.thresholds);
     r.coverage_bounds = r.metrics.counts.coverage();
+    if (world && world->coverage_box) {
+      r.coverage_box =
+          CountVoxels(t, *world->coverage_box, options.thresholds.confidence).coverage();
+    }
     for (const auto& [c, cm] : r.metrics.classes) {
       if (cm.occupied_voxels > 0) classes.insert(c);
     }
@@ -214,11 +221,16 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
     detected += om.detected ? 1 : 0;
     sufficient += om.sufficiently_labelled ? 1 : 0;
   }
-  std::array<char, 64> coverage{};
+  std::array<char, 96> coverage{};
   std::snprintf(coverage.data(), coverage.size(), "%.1f %% (bounds), %.1f %% (observable)",
                 100 * last.coverage_bounds, 100 * last.metrics.coverage_observable);
+  std::string coverage_text = coverage.data();
+  if (last.coverage_box) {
+    std::snprintf(coverage.data(), coverage.size(), ", %.1f %%", 100 * *last.coverage_box);
+    coverage_text += coverage.data() + (" (" + world->coverage_box_name + ")");
+  }
   ctx.Log("measured " + std::to_string(results.size()) + " iterations: final coverage " +
-          coverage.data() + "; " + std::to_string(detected) + " objects detected, " +
+          coverage_text + "; " + std::to_string(detected) + " objects detected, " +
           std::to_string(sufficient) + " sufficiently labelled");
 }
 

@@ -149,6 +149,17 @@ World LoadWorld(const fs::path& path) {
   world.bounds.max = r.Vector(r.Field(bounds, "bounds", "max"), "bounds.max");
   Require((world.bounds.max.array() > world.bounds.min.array()).all(), file, "bounds",
           "expected max > min on every axis");
+  if (root.contains("coverage_box")) {
+    const json& box = root["coverage_box"];
+    Aabb coverage;
+    coverage.min = r.Vector(r.Field(box, "coverage_box", "min"), "coverage_box.min");
+    coverage.max = r.Vector(r.Field(box, "coverage_box", "max"), "coverage_box.max");
+    Require((coverage.max.array() > coverage.min.array()).all(), file, "coverage_box",
+            "expected max > min on every axis");
+    world.coverage_box = coverage;
+    world.coverage_box_name = r.String(box, "coverage_box", "name");
+    Require(!world.coverage_box_name.empty(), file, "coverage_box.name", "expected a name");
+  }
 
   const json& start = r.Field(root, "", "start");
   world.start_position = r.Vector(r.Field(start, "start", "position"), "start.position");

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,10 @@ struct World {
   std::string name;
   std::string label_set;
   Aabb bounds;  // the known exploration box
+  // A second box coverage is measured over (e.g. the authors' exploration box, larger than the
+  // house), with the name reports give it; absent when the world declares none.
+  std::optional<Aabb> coverage_box;
+  std::string coverage_box_name;
   Eigen::Vector3d start_position = Eigen::Vector3d::Zero();
   double start_yaw = 0;
   std::vector<Object> objects;

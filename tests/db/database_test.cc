@@ -50,7 +50,7 @@ int64_t InsertRun(Database& db) {
 TEST_F(DbTest, FreshDatabaseHasSchemaWalAndForeignKeys) {
   Database db = Database::Open(dir_ / "run.db");
   EXPECT_EQ(QueryInt(db, "PRAGMA user_version"), kSchemaVersion);
-  EXPECT_EQ(kSchemaVersion, 1);
+  EXPECT_EQ(kSchemaVersion, 2);
   EXPECT_EQ(Tables(db), kTables);
   EXPECT_EQ(QueryText(db, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(QueryInt(db, "PRAGMA foreign_keys"), 1);

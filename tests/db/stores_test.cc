@@ -257,7 +257,8 @@ MetricsTables Tables(int iterations) {
   t.objects = {{1, "chair_1", 19, "chair", 40}, {2, "person_1", 12, "person", 25}};
   for (int i = 0; i < iterations; ++i) {
     t.iterations.push_back(
-        {i, 0.1 * i, 0.2 * i, 10, 2, 3, 4, 5, i == 0 ? std::nullopt : std::optional<double>(0.5)});
+        {i, 0.1 * i, 0.2 * i, 10, 2, 3, 4, 5, i == 0 ? std::nullopt : std::optional<double>(0.5),
+         i == 1 ? std::optional<double>(0.25) : std::nullopt});
     t.classes.push_back({i, 12, i, std::nullopt});
     t.classes.push_back({i, 19, 0, 0.25});
     t.object_rows.push_back({i, 1, 40, i, i > 0, false});

@@ -282,7 +282,7 @@ std::vector<Case> Cases() {
   c.push_back({"FuseMissingCloud", "fuse", fuse, [=](const fs::path& d) { fs::remove(d / cloud2); },
                1, cloud2, ""});
   c.push_back({"FuseNewerRunDb", "fuse", fuse,
-               [](const fs::path& d) { SetUserVersion(d / "run/run.db", 2); }, 1, "run/run.db",
+               [](const fs::path& d) { SetUserVersion(d / "run/run.db", db::kSchemaVersion + 1); }, 1, "run/run.db",
                "user_version", ""});
   c.push_back({"FuseUnknownFusionIsUsage", "fuse", fuse + " --fusion average",
                [](const fs::path&) {}, 2, "", "--fusion", ""});
@@ -347,7 +347,7 @@ std::vector<Case> Cases() {
 
   // audit only reads run.db.
   c.push_back({"AuditNewerRunDb", "audit", "--run @/run flips",
-               [](const fs::path& d) { SetUserVersion(d / "run/run.db", 3); }, 1, "run/run.db",
+               [](const fs::path& d) { SetUserVersion(d / "run/run.db", db::kSchemaVersion + 2); }, 1, "run/run.db",
                "user_version", ""});
   c.push_back({"AuditBadCoordinatesIsUsage", "audit", "--run @/run voxel --at 1,2",
                [](const fs::path&) {}, 2, "", "--at", ""});

@@ -85,14 +85,16 @@ TEST(Metrics, SmallExploredRun) {
   db::Database database = db::Database::Open(run / "run.db");
   auto q = database.Prepare(
       "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
-      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy"
+      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy, coverage_box"
       " FROM iteration_metrics ORDER BY iteration");
   double last_bounds = 0;
   double last_observable = 0;
   int64_t total = -1;
   for (size_t i = 0; i < rows.size(); ++i) {
     ASSERT_TRUE(q.Step());
-    ASSERT_EQ(rows[i].size(), 9U);
+    ASSERT_EQ(rows[i].size(), 10U);
+    EXPECT_EQ(rows[i][9], "");  // simple_room declares no coverage_box
+    EXPECT_TRUE(q.IsNull(9));
     EXPECT_EQ(std::stoll(rows[i][0]), q.Int64(0));
     EXPECT_EQ(q.Int64(0), static_cast<int64_t>(i));
     EXPECT_DOUBLE_EQ(std::stod(rows[i][1]), q.Double(1));
@@ -145,6 +147,39 @@ TEST(Metrics, SmallExploredRun) {
     EXPECT_EQ(std::stoll(row[5]), oq.Int64(2));
     EXPECT_EQ(std::stoll(row[6]), oq.Int64(3));
   }
+
+  // A coverage_box equal to the bounds gives the bounds' coverage; one 1 m larger in x and y
+  // (walls beyond which nothing is seen) a smaller one, and the log names the box.
+  const std::string room = ReadText(World("simple_room"));
+  const std::string bounds_field = "\"bounds\":";
+  ASSERT_NE(room.find(bounds_field), std::string::npos);
+  auto with_box = [&](const std::string& name, const std::string& box) {
+    std::string text = room;
+    text.insert(text.find(bounds_field), "\"coverage_box\": " + box + ",\n  ");
+    const fs::path path = dir / name;
+    WriteFileAtomic(path, text);
+    return path.string();
+  };
+  const Eigen::Vector3d lo = world.bounds.min, hi = world.bounds.max;
+  auto box_json = [](const std::string& name, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    std::ostringstream out;
+    out << "{\"name\": \"" << name << "\", \"min\": [" << a.x() << ", " << a.y() << ", " << a.z()
+        << "], \"max\": [" << b.x() << ", " << b.y() << ", " << b.z() << "]}";
+    return out.str();
+  };
+  r = RunStage("semexp-metrics", quiet + " --world " + with_box("same.json", box_json("same", lo, hi)));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM iteration_metrics WHERE coverage_box = coverage_bounds"),
+            7);
+  const Eigen::Vector3d grow(1, 1, 0);
+  r = RunStage("semexp-metrics", "--run " + run.string() + " --world " +
+                                     with_box("big.json", box_json("a larger box", lo - grow, hi + grow)));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("(a larger box)"), std::string::npos) << r.err;
+  EXPECT_EQ(Count(run, "SELECT count(*) FROM iteration_metrics WHERE coverage_box < coverage_bounds"
+                       " AND coverage_box > 0"),
+            7);
+  EXPECT_EQ(CsvRows(run / "metrics" / "iterations.csv")[6][9] != "", true);
 
   // Without a world: coverage of the map's own box, no objects, no accuracy.
   fs::rename(run / "world.json", run / "world.json.away");
