@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -169,11 +170,13 @@ class Exploration {
   }
 
  private:
-  // Render, record and map one view exactly as the offline chain will see it again.
-  void Capture(const View& view, int iteration) {
+  // Render, record and map one view exactly as the offline chain will see it again. Frames are
+  // `frame_period` apart unless sensing in flight, where each carries its time of flight.
+  void Capture(const View& view, int iteration, std::optional<double> time = std::nullopt) {
     const Transform T_W_C = io::RoundTripTum(CameraFromYaw(view.position_W, view.yaw));
     io::FlightFrame frame;
-    frame.time = static_cast<double>(frame_index_) * options_.frame_period;
+    frame.time = time ? *time : static_cast<double>(frame_index_) * options_.frame_period;
+    last_time_ = frame.time;
     frame.timestamp = io::FormatTimestamp(frame.time);
     frame.T_W_C = T_W_C;
     frame.iteration = iteration;
@@ -228,9 +231,32 @@ class Exploration {
     log_.push_back(
         {it, plan, target, plan_seconds, (target.position_W - current_.position_W).norm()});
     last_recorded_ = it;
-    current_ = target;
-    Capture(current_, it);
+    Fly(target, it);
     return true;
+  }
+
+  // Flies from current_ to `target` and senses at the reached node; with --sense-in-flight also
+  // every 1 / sense-rate seconds on the way, at the pose interpolated along the edge (position
+  // linearly, yaw the short way round).
+  void Fly(const View& target, int it) {
+    if (!options_.sense_in_flight) {
+      current_ = target;
+      Capture(current_, it);
+      return;
+    }
+    const double turn = std::remainder(target.yaw - current_.yaw, 2 * std::numbers::pi);
+    const Eigen::Vector3d move = target.position_W - current_.position_W;
+    const double duration =
+        std::max(move.norm() / options_.flight_speed, std::abs(turn) / options_.yaw_rate);
+    const double period = 1.0 / options_.sense_rate;
+    const double start = last_time_;
+    constexpr double kMinGap = 1e-3;  // s: no in-flight frame this close to the arrival
+    for (int k = 1; k * period < duration - kMinGap; ++k) {
+      const double s = k * period / duration;
+      Capture({current_.position_W + s * move, current_.yaw + s * turn}, it, start + k * period);
+    }
+    current_ = target;
+    Capture(current_, it, start + std::max(duration, kMinGap));
   }
 
   // Everything is written under temporary names first; the database (planner log, frames) and
@@ -285,6 +311,7 @@ class Exploration {
 
   // The loop's state.
   size_t frame_index_ = 0;
+  double last_time_ = 0;  // the last frame's time (s)
   View current_;
   std::vector<PlanRecord> log_;
   std::string reason_ = "iterations";

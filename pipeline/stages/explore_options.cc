@@ -34,6 +34,11 @@ void ExploreOptions::Check() {
     throw UsageError("--clip-far", "expected 0 < clip-near < clip-far <= 13.1");
   }
   if (!(frame_period > 0)) throw UsageError("--frame-period", "expected > 0");
+  if (!(sense_rate > 0 && sense_rate <= 100)) {
+    throw UsageError("--sense-rate", "expected 0 < rate <= 100 (Hz)");
+  }
+  if (!(flight_speed > 0)) throw UsageError("--flight-speed", "expected > 0 (m/s)");
+  if (!(yaw_rate > 0)) throw UsageError("--yaw-rate", "expected > 0 (rad/s)");
   if (threads < 1 || threads > 64) throw UsageError("--threads", "expected 1 to 64");
   integrator.threads = threads;
   map::ApplyCompat(compat, integrator);
@@ -89,7 +94,13 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
                  "Synthetic segmentation seed (= semexp-segment --seed)");
   cli.add_option("--noise-model", o.noise_model,
                  "Synthetic segmentation noise model (default data/segmentation/synthetic.yaml)");
-  cli.add_option("--frame-period", o.frame_period, "Seconds between frames");
+  cli.add_option("--frame-period", o.frame_period,
+                 "Seconds between frames (take-off turn; every frame without --sense-in-flight)");
+  cli.add_option("--sense-in-flight", o.sense_in_flight,
+                 "Sense along each flown edge at --sense-rate, not only at the reached node");
+  cli.add_option("--sense-rate", o.sense_rate, "Frames per second of flight when sensing in flight");
+  cli.add_option("--flight-speed", o.flight_speed, "Speed along an edge (m/s)");
+  cli.add_option("--yaw-rate", o.yaw_rate, "Turn rate along an edge (rad/s)");
   cli.add_option("--threads", o.threads,
                  "Threads for fusion and gain evaluation (results identical for any count)");
 }

@@ -46,7 +46,13 @@ struct ExploreOptions {
   double clip_far = 8.0;
   uint64_t segment_seed = 1;  // semexp-segment --seed that reproduces the loop
   std::string noise_model;    // empty = data/segmentation/synthetic.yaml
-  double frame_period = 0.2;  // seconds between frames (5 Hz)
+  double frame_period = 0.2;  // seconds between frames (5 Hz) when not sensing in flight
+  // Sensing in flight: frames along each flown edge, at `sense_rate` per second of flight; the
+  // edge takes max(length / flight_speed, |yaw change| / yaw_rate) (nbvplanner's v_max, dyaw_max).
+  bool sense_in_flight = false;
+  double sense_rate = 5;       // Hz (the authors' camera)
+  double flight_speed = 0.25;  // m/s
+  double yaw_rate = 0.5;       // rad/s
   int threads = 2;            // fusion and gain threads; flight, map and log identical for any
 
   void Check();  // applies compat and threads to the sub-options; throws UsageError

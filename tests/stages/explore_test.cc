@@ -2,6 +2,7 @@
 // loop's map, replay, bad input, and the paper's house with every utility.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 
@@ -116,6 +117,73 @@ TEST(Explore, OfflineChainReproducesTheLoopsMapAndReplayVerifies) {
   const CommandResult bad = RunStage("semexp-replay", quiet + " --mode verify");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("iteration 5: decision differs"), std::string::npos) << bad.err;
+}
+
+// Sensing in flight: every edge is sensed every 1 / rate seconds of its flight time, on the
+// segment between the flown views, and ends with the frame at the reached node; the offline chain
+// still reproduces the loop's map and replay still reproduces every decision.
+TEST(Explore, SensingInFlightFramesAlongEachEdge) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  const double rate = 2;  // Hz
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(run) + " --sense-in-flight true --sense-rate 2")
+                .exit_code,
+            0);
+  const world::World world = world::LoadWorld(World("simple_room"));
+  db::Database database = db::Database::Open(run / "run.db");
+  struct Frame {
+    double t;
+    int iteration;
+    Eigen::Vector3d p;
+  };
+  std::vector<Frame> frames;
+  auto fq = database.Prepare("SELECT timestamp, iteration, tx, ty, tz FROM frames ORDER BY CAST(timestamp AS REAL)");
+  while (fq.Step()) {
+    frames.push_back({std::stod(fq.Text(0)), static_cast<int>(fq.Int64(1)),
+                      {fq.Double(2), fq.Double(3), fq.Double(4)}});
+  }
+  Eigen::Vector3d from = world.start_position;
+  double from_yaw = world.start_yaw;
+  auto iq = database.Prepare("SELECT iteration, x, y, z, yaw FROM iterations ORDER BY iteration");
+  size_t next = 12;  // after the take-off turn
+  int edges = 0;
+  size_t in_flight = 0;
+  while (iq.Step()) {
+    const int it = static_cast<int>(iq.Int64(0));
+    const Eigen::Vector3d to(iq.Double(1), iq.Double(2), iq.Double(3));
+    const double turn = std::remainder(iq.Double(4) - from_yaw, 2 * M_PI);
+    const double duration = std::max((to - from).norm() / 0.25, std::abs(turn) / 0.5);
+    int expected = 0;  // in-flight frames: k / rate < duration - 1 ms
+    while ((expected + 1) / rate < duration - 1e-3) ++expected;
+    const double start = frames[next - 1].t;
+    for (int k = 1; k <= expected; ++k, ++next) {
+      ASSERT_LT(next, frames.size());
+      EXPECT_EQ(frames[next].iteration, it);
+      EXPECT_NEAR(frames[next].t, start + k / rate, 1e-6);
+      const double s = (k / rate) / duration;
+      EXPECT_LT((frames[next].p - (from + s * (to - from))).norm(), 1e-5) << it << " " << k;
+    }
+    ASSERT_LT(next, frames.size());
+    EXPECT_EQ(frames[next].iteration, it);  // the reached node
+    EXPECT_NEAR(frames[next].t, start + duration, 1e-5);
+    EXPECT_LT((frames[next].p - to).norm(), 1e-5);
+    ++next;
+    in_flight += static_cast<size_t>(expected);
+    ++edges;
+    from = to;
+    from_yaw = iq.Double(4);
+  }
+  EXPECT_EQ(edges, 8);
+  EXPECT_EQ(next, frames.size());
+  EXPECT_GT(in_flight, 8U);  // edges of up to 1 m take up to 4 s at 0.25 m/s
+
+  const std::string quiet = "--quiet --run " + run.string();
+  ASSERT_EQ(RunStage("semexp-segment", quiet).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-annotate", quiet).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-fuse", quiet).exit_code, 0);
+  EXPECT_EQ(Sha256File(run / "map" / "map.ot"), Sha256File(run / "map" / "explore_final.ot"));
+  const CommandResult verify = RunStage("semexp-replay", quiet + " --mode verify");
+  EXPECT_EQ(verify.exit_code, 0) << verify.err;
 }
 
 // Replay re-reads the options explore recorded strictly: a record without an option explore
