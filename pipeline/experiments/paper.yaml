@@ -6,7 +6,10 @@ name: paper
 world: data/worlds/paper_house.json
 seeds: [1]                 # `make paper SEEDS=10` uses seeds 1..10 for 95 % intervals
 stages:                    # per run, in order; options as on each stage's command line
-  explore: {iterations: 120}
+  # Sensing in flight at 1 frame per second of flight: the authors' camera gave 5 Hz, but their
+  # semantic octree absorbed about one insertion per second, so about one frame per second
+  # reached their map (edges take up to 4 s at 0.25 m/s, longer when the yaw turns).
+  explore: {iterations: 120, sense_in_flight: true, sense_rate: 1}
   segment: {backend: synthetic}
   annotate: {keep_segmentation: false}   # intermediates: removed once consumed (a rerun
   fuse: {fusion: max, keep_clouds: false}  # of a stage re-makes them first)
