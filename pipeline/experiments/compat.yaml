@@ -1,11 +1,12 @@
-# The authors'-code variants beside the paper's (seed-code notes): SVV/SVOI divided by the visible
-# count, occlusion-aware entropy at p = 0.5, free space carved to 3 m, far points ignored.
+# The authors'-code variants beside the paper's: every behaviour of their code that departs from
+# the paper, bugs included, as `--compat seed-code` turns them on (schemas/utilities.md lists them
+# with their sources); sensing in flight as in the paper experiment.
 format: semexp-experiment/1
 name: compat
 world: data/worlds/paper_house.json
 seeds: [1]
 stages:
-  explore: {iterations: 120, compat: seed-code}
+  explore: {iterations: 120, compat: seed-code, sense_in_flight: true, sense_rate: 1}
   segment: {backend: synthetic}
   annotate: {keep_segmentation: false}
   fuse: {fusion: max, compat: seed-code, keep_clouds: false}

@@ -24,6 +24,7 @@ void ApplyCompat(Compat compat, IntegratorOptions& options) {
     // The authors' octomap generator: free space carved to 3 m, points beyond range dropped.
     options.carve_range = std::min(3.0, options.max_range);
     options.carve_far_points = false;
+    options.visits_reset = true;
   }
 }
 
@@ -259,7 +260,11 @@ void Integrator::UpdateTree(std::vector<VoxelUpdate>* updates, std::vector<NodeC
         if (slot >= 0) {  // else a surface without a label
           VoxelUpdate update;
           update.key = key;
+          const uint8_t label_before = node->label;
           FuseVoxel(*node, accumulators_[static_cast<size_t>(slot)], update);
+          if (options_.visits_reset && label_before != 0 && update.observed_label == label_before) {
+            node->visits = 0;
+          }
           update.visits = node->visits;
           update.occupancy = static_cast<float>(node->getOccupancy());
           if (updates != nullptr) updates->push_back(update);

@@ -36,12 +36,14 @@ struct IntegratorOptions {
   int num_classes = 150;      // label set size (Bayesian fusion's unlisted mass)
   float bayes_floor = 1e-3F;  // Bayesian fusion: smallest per-class factor
   int threads = 2;            // ray-tracing threads per frame; the map is identical for any count
+  bool visits_reset = false;  // the authors' bug: a voxel's visits go back to 0 whenever it sees
+                              // its own class again (so they stay below 3)
 
   void Check() const;  // throws UsageError naming the option
 };
 
 // Applies `compat` to `options`: kSeedCode is the authors' map (free space carved to 3 m, at most
-// max_range; points beyond range ignored); kNone leaves them as they are.
+// max_range; points beyond range ignored; visits reset); kNone leaves them as they are.
 void ApplyCompat(Compat compat, IntegratorOptions& options);
 
 // One semantic update of one voxel in one frame (the voxel_updates row).

@@ -12,6 +12,9 @@ void PlannerOptions::Check() const {
   if (max_nodes < min_nodes) throw UsageError("--max-nodes", "expected >= min-nodes");
   if (!(extension_range > 0)) throw UsageError("--extension-range", "expected > 0");
   if (!(collision_box > 0)) throw UsageError("--collision-box", "expected > 0");
+  if (!(collision_overshoot >= 0 && collision_overshoot <= 10)) {
+    throw UsageError("--collision-overshoot", "expected 0 to 10 m");
+  }
   if (max_samples < max_nodes) throw UsageError("--max-samples", "expected >= max-nodes");
 }
 
@@ -54,11 +57,15 @@ bool Rrt::BoxFree(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& vehicl
 
 bool Rrt::EdgeFree(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
                    const Eigen::Vector3d& vehicle_W) const {
-  const double length = (to_W - from_W).norm();
+  const double edge = (to_W - from_W).norm();
+  const Eigen::Vector3d end_W =
+      edge > 0 ? Eigen::Vector3d(to_W + (to_W - from_W) * (options_.collision_overshoot / edge))
+               : to_W;
+  const double length = (end_W - from_W).norm();
   const double step = 0.5 * tree_.getResolution();
   const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
   for (int i = 0; i <= n; ++i) {
-    if (!BoxFree(from_W + (to_W - from_W) * (static_cast<double>(i) / n), vehicle_W)) return false;
+    if (!BoxFree(from_W + (end_W - from_W) * (static_cast<double>(i) / n), vehicle_W)) return false;
   }
   return true;
 }

@@ -20,6 +20,8 @@ struct PlannerOptions {
   int max_nodes = 400;           // N_TOL: ... and give up here if no node has gain
   double extension_range = 1.0;  // longest edge (m)
   double collision_box = 0.25;   // edge of the box swept along every edge (m)
+  double collision_overshoot = 0;  // the sweep goes on this far past the edge's end (m; the
+                                   // authors' code: 0.5)
   int max_samples = 20000;       // sampling attempts per plan before giving up
   void Check() const;            // throws UsageError naming the option
 };

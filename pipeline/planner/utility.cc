@@ -36,6 +36,9 @@ Sums Accumulate(const VisibleSet& visible, const UtilityParams& params) {
   std::bitset<256> interest;
   for (uint8_t label : params.interest_labels) interest.set(label);
   const bool any_label = params.interest_labels.empty();
+  std::bitset<256> matchable;
+  for (uint8_t label : params.matchable_labels) matchable.set(label);
+  const bool any_matchable = params.matchable_labels.empty();
   // Confidences are stored as float: compare in float, so that a stored 0.7 is not below 0.7.
   const auto threshold = static_cast<float>(params.confidence_threshold);
   const double ln2 = std::numbers::ln2;
@@ -55,7 +58,8 @@ Sums Accumulate(const VisibleSet& visible, const UtilityParams& params) {
     s.vis_entropy += v.p_vis * h;
     if (v.state != VoxelState::kOccupied || v.label == 0) continue;
     if (v.confidence < threshold) s.low_confidence += 1;
-    if ((any_label || interest.test(v.label)) && v.visits < params.visits_threshold) {
+    if ((any_label || interest.test(v.label)) && (any_matchable || matchable.test(v.label)) &&
+        v.visits < params.visits_threshold) {
       s.under_visited += 1;
     }
   }

@@ -39,6 +39,10 @@ struct UtilityParams {
   int visits_threshold = 3;              // SVOI counts interest voxels visited fewer times
   std::vector<uint8_t> interest_labels;  // SVOI's S as voxel labels (class id + 1), sorted;
                                          // empty = every labelled voxel
+  // Labels SVOI's interest test can recognise at all: empty = every label; the authors' code
+  // stored semantic colours with red and blue swapped, so only sofa and vase matched
+  // (--interest-rb-swap).
+  std::vector<uint8_t> matchable_labels;
   double lambda = 0;       // branch discount exp(-λ·path length); 0 as the authors ran it
   bool seed_code = false;  // compat seed-code: the authors' formulas (see schemas/utilities.md)
 

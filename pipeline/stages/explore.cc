@@ -87,10 +87,7 @@ db::PlannedIteration LogEntry(const PlanRecord& r, const std::string& utility) {
 
 // Utility and interest classes against the world's label set: before any work.
 Utility CheckUtility(ExploreOptions& options, const LabelSet& labels) {
-  {
-    const UtilityParams named = MakeUtilityParams(options.utility, options.interest, labels);
-    options.utility_params.interest_labels = named.interest_labels;
-  }
+  ResolveInterest(options, labels);
   const Utility utility = UtilityFromName(options.utility);
   options.integrator.num_classes = static_cast<int>(labels.size());
   options.integrator.Check();

@@ -42,11 +42,32 @@ void ExploreOptions::Check() {
   if (threads < 1 || threads > 64) throw UsageError("--threads", "expected 1 to 64");
   integrator.threads = threads;
   map::ApplyCompat(compat, integrator);
-  utility_params.seed_code = compat == map::Compat::kSeedCode;  // the authors' utilities too
+  if (compat == map::Compat::kSeedCode) {  // the authors' utilities and planner too
+    utility_params.seed_code = true;
+    view.plane_margin = 0.70711 * integrator.resolution;
+    planner.collision_overshoot = 0.5;
+    interest_rb_swap = true;
+  }
   view.Check();
   planner.Check();
   utility_params.Check();
   integrator.Check();
+}
+
+void ResolveInterest(ExploreOptions& options, const LabelSet& labels) {
+  options.utility_params.interest_labels =
+      MakeUtilityParams(options.utility, options.interest, labels).interest_labels;
+  options.utility_params.matchable_labels.clear();
+  if (!options.interest_rb_swap) return;
+  for (const char* name : {"sofa", "vase"}) {  // the notes on the authors' code
+    if (const std::optional<int> id = labels.Find(name)) {
+      options.utility_params.matchable_labels.push_back(static_cast<uint8_t>(*id + 1));
+    }
+  }
+  if (options.utility_params.matchable_labels.empty()) {
+    // No class can match: a label no voxel carries keeps the set non-empty (empty = all).
+    options.utility_params.matchable_labels.push_back(255);
+  }
 }
 
 void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
@@ -77,6 +98,14 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--extension-range", o.planner.extension_range, "RRT: longest edge (m)");
   cli.add_option("--collision-box", o.planner.collision_box, "RRT: box swept along edges (m)");
   cli.add_option("--max-samples", o.planner.max_samples, "RRT: sampling attempts per plan");
+  cli.add_option("--collision-overshoot", o.planner.collision_overshoot,
+                 "RRT: the collision sweep goes on this far past an edge's end (m)");
+  cli.add_option("--plane-margin", o.view.plane_margin,
+                 "Planner view: a voxel centre must lie this far inside each side plane (m)");
+  cli.add_option("--visits-reset", o.integrator.visits_reset,
+                 "The loop's map: visits go back to 0 when a voxel sees its class again");
+  cli.add_option("--interest-rb-swap", o.interest_rb_swap,
+                 "SVOI recognises only sofa and vase (the authors' swapped red and blue)");
   app::AddChoice(cli, "--fusion", o.integrator.fusion, kFusionNames,
                  "The loop's semantic fusion: max | bayes");
   cli.add_option("--resolution", o.integrator.resolution, "Map voxel edge (m)");

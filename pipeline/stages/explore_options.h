@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/labels.h"
 #include "pipeline/map/integrator.h"
 #include "pipeline/planner/rrt.h"
 #include "pipeline/planner/utility.h"
@@ -54,9 +55,15 @@ struct ExploreOptions {
   double flight_speed = 0.25;  // m/s
   double yaw_rate = 0.5;       // rad/s
   int threads = 2;            // fusion and gain threads; flight, map and log identical for any
+  bool interest_rb_swap = false;  // the authors' bug: SVOI recognises only sofa and vase
 
   void Check();  // applies compat and threads to the sub-options; throws UsageError
 };
+
+// Sets the utility parameters' label sets from the class names (SVOI's interest classes; the
+// classes --interest-rb-swap leaves recognisable) against the world's label set. Throws
+// UsageError naming the option for an unknown class.
+void ResolveInterest(ExploreOptions& options, const LabelSet& labels);
 
 // Adds every explore option to `cli`: the one mapping between ExploreOptions and the command line,
 // the --config YAML and the options JSON a run records.

@@ -69,6 +69,8 @@ void AddFuseOptions(CLI::App& cli, FuseOptions& opts) {
                  "Rays of points beyond max-range carve free space (true|false)");
   cli.add_option("--max-penalty", o.max_penalty, "Max fusion: confidence factor on disagreement");
   cli.add_option("--bayes-floor", o.bayes_floor, "Bayes fusion: smallest per-class factor");
+  cli.add_option("--visits-reset", o.visits_reset,
+                 "The authors' bug: visits go back to 0 when a voxel sees its class again");
   cli.add_option("--threads", o.threads,
                  "Ray-tracing threads per frame (1-16; the map is identical for any count)");
   cli.add_option("--snapshot-every", opts.snapshot_every,

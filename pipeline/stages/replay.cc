@@ -199,8 +199,7 @@ void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
   ExploreOptions explore = RecordedExploreOptions(*ctx.db, ctx.run_dir);
   const world::World world = world::LoadWorld(ctx.run_dir / "world.json");
   const LabelSet labels = LabelSet::LoadNamed(world.label_set);
-  explore.utility_params.interest_labels =
-      MakeUtilityParams(explore.utility, explore.interest, labels).interest_labels;
+  ResolveInterest(explore, labels);
   explore.integrator.num_classes = static_cast<int>(labels.size());
   const io::Flight flight = io::ReadFlight(ctx.run_dir / "flight");
   const std::vector<RecordedIteration> recorded = RecordedIterations(*ctx.db);

@@ -296,6 +296,34 @@ TEST(Integrator, PointsOfOneFrameInOneVoxelMakeOneObservation) {
   EXPECT_FLOAT_EQ(node->confidence, 0.8F);
 }
 
+// The authors' visits bug: a voxel that sees its own class again goes back to 0 visits, so they
+// never reach 3; another class (or the first label) counts as a visit.
+TEST(Integrator, VisitsResetWhenTheSameClassIsSeenAgain) {
+  IntegratorOptions options;
+  options.resolution = 0.5;
+  options.visits_reset = true;
+  SemanticOcTree tree(options.resolution);
+  Integrator integrator(tree, options);
+  const auto frame = [&](int label, float confidence) {
+    integrator.Integrate(
+        Cloud({0.25, 0.25, 0.25}, {Point(2.2F, 0.2F, 0.2F, label, confidence)}), nullptr);
+    return tree.search(2.25, 0.25, 0.25)->visits;
+  };
+  EXPECT_EQ(frame(4, 0.6F), 1);  // first label
+  EXPECT_EQ(frame(4, 0.6F), 0);  // the same class again
+  EXPECT_EQ(frame(4, 0.6F), 0);
+  EXPECT_EQ(frame(7, 0.9F), 1);  // another class (max fusion takes it, 0.9 x 0.9)
+  EXPECT_EQ(frame(4, 0.5F), 2);  // class 4 again, but the voxel is class 7 now
+  EXPECT_EQ(frame(7, 0.9F), 0);
+  options.visits_reset = false;
+  SemanticOcTree counting(options.resolution);
+  Integrator plain(counting, options);
+  for (int i = 0; i < 3; ++i) {
+    plain.Integrate(Cloud({0.25, 0.25, 0.25}, {Point(2.2F, 0.2F, 0.2F, 4, 0.6F)}), nullptr);
+  }
+  EXPECT_EQ(counting.search(2.25, 0.25, 0.25)->visits, 3);
+}
+
 TEST(Integrator, BayesAggregatesTheMeanDistribution) {
   IntegratorOptions options;
   options.resolution = 0.5;

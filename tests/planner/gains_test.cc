@@ -95,6 +95,13 @@ TEST_P(GainsTest, CorridorGainsOfEveryUtility) {
   EXPECT_NEAR(Gain(Utility::kSvoi, visible, params, kRes), 0.6 * kRes3, 1e-9);
   params.interest_labels = {kChair, kPerson};
   EXPECT_NEAR(Gain(Utility::kSvoi, visible, params, kRes), 1.3 * kRes3, 1e-9);
+  // --interest-rb-swap: only the recognisable labels can match S.
+  params.matchable_labels = {kChair};  // the person is in S but cannot be recognised
+  EXPECT_NEAR(Gain(Utility::kSvoi, visible, params, kRes), 0.6 * kRes3, 1e-9);
+  params.interest_labels = {};  // S = all, still only chairs recognisable
+  EXPECT_NEAR(Gain(Utility::kSvoi, visible, params, kRes), 0.6 * kRes3, 1e-9);
+  params.matchable_labels = {kPerson};
+  EXPECT_NEAR(Gain(Utility::kSvoi, visible, params, kRes), 1.3 * kRes3, 1e-9);
 
   params = UtilityParams{};
   params.alpha = 1;

@@ -10,7 +10,8 @@ endforeach()
 set(SEMEXP_STAGE_TEST_LIBS_annotate semexp_cloud semexp_io)
 set(SEMEXP_STAGE_TEST_LIBS_fuse semexp_world semexp_segmentation
     semexp_map)
-set(SEMEXP_STAGE_TEST_LIBS_explore semexp_world semexp_metrics semexp_planner)
+set(SEMEXP_STAGE_TEST_LIBS_explore semexp_world semexp_metrics semexp_planner
+    semexp_stage_explore_options)
 set(SEMEXP_STAGE_TEST_LIBS_render semexp_io)
 set(SEMEXP_STAGE_TEST_LIBS_metrics semexp_world)
 set(SEMEXP_STAGE_TEST_LIBS_audit semexp_cloud semexp_io)

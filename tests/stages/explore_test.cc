@@ -14,6 +14,7 @@
 #include "pipeline/planner/exhaustive.h"
 #include "pipeline/planner/utility.h"
 #include "pipeline/planner/visibility.h"
+#include "pipeline/stages/explore_options.h"
 #include "pipeline/world/world.h"
 #include "tests/support/run_command.h"
 #include "tests/support/stage_test.h"
@@ -184,6 +185,37 @@ TEST(Explore, SensingInFlightFramesAlongEachEdge) {
   EXPECT_EQ(Sha256File(run / "map" / "map.ot"), Sha256File(run / "map" / "explore_final.ot"));
   const CommandResult verify = RunStage("semexp-replay", quiet + " --mode verify");
   EXPECT_EQ(verify.exit_code, 0) << verify.err;
+}
+
+// --compat seed-code turns on each of the authors' code's behaviours, each also its own option.
+TEST(ExploreOptions, SeedCodeTurnsOnEveryBehaviourOfTheAuthorsCode) {
+  stages::ExploreOptions plain;
+  plain.world = World("simple_room");
+  stages::ExploreOptions seed = plain;
+  seed.compat = map::Compat::kSeedCode;
+  plain.Check();
+  seed.Check();
+  EXPECT_FALSE(plain.utility_params.seed_code);
+  EXPECT_EQ(plain.view.plane_margin, 0);
+  EXPECT_EQ(plain.planner.collision_overshoot, 0);
+  EXPECT_FALSE(plain.integrator.visits_reset);
+  EXPECT_FALSE(plain.interest_rb_swap);
+  EXPECT_EQ(plain.integrator.carve_range, 5);
+  EXPECT_TRUE(seed.utility_params.seed_code);
+  EXPECT_DOUBLE_EQ(seed.view.plane_margin, 0.70711 * 0.15);
+  EXPECT_EQ(seed.planner.collision_overshoot, 0.5);
+  EXPECT_TRUE(seed.integrator.visits_reset);
+  EXPECT_TRUE(seed.interest_rb_swap);
+  EXPECT_EQ(seed.integrator.carve_range, 3);
+  EXPECT_FALSE(seed.integrator.carve_far_points);
+  // The swapped colours leave sofa and vase recognisable, whatever S is.
+  const LabelSet labels = LabelSet::LoadNamed("ade20k150");
+  stages::ResolveInterest(seed, labels);
+  EXPECT_EQ(seed.utility_params.matchable_labels,
+            (std::vector<uint8_t>{static_cast<uint8_t>(*labels.Find("sofa") + 1),
+                                  static_cast<uint8_t>(*labels.Find("vase") + 1)}));
+  stages::ResolveInterest(plain, labels);
+  EXPECT_TRUE(plain.utility_params.matchable_labels.empty());
 }
 
 // Replay re-reads the options explore recorded strictly: a record without an option explore
