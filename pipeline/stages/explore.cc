@@ -158,10 +158,12 @@ class Exploration {
         current_{world_.start_position, world_.start_yaw} {}
 
   void Run() {
-    for (int k = 0; k < options_.spin_steps; ++k) {
-      Capture({current_.position_W, current_.yaw + 2 * std::numbers::pi * k / options_.spin_steps},
-              0);
+    for (const View& view : TakeOffViews(options_, current_)) {
+      Require(world_.bounds.Contains(view.position_W), options_.world, "bounds",
+              "a take-off view lies outside the world's bounds (--spin-levels, --spin-shift)");
+      Capture(view, 0);
     }
+    current_ = PlanningStart(options_, current_);
     PlanLoop();
     Publish();
   }

@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <numbers>
 #include <optional>
 
 #include "pipeline/app/cli.h"
@@ -28,6 +30,9 @@ void ExploreOptions::Check() {
   }
   if (iterations < 0) throw UsageError("--iterations", "expected >= 0");
   if (spin_steps < 1) throw UsageError("--spin-steps", "expected >= 1");
+  if (spin_levels < 1 || spin_levels > 10) throw UsageError("--spin-levels", "expected 1 to 10");
+  if (!(spin_low >= 0) || !std::isfinite(spin_low)) throw UsageError("--spin-low", "expected >= 0 m");
+  if (!std::isfinite(spin_shift)) throw UsageError("--spin-shift", "expected a number (m)");
   if (width <= 0 || height <= 0) throw UsageError("--width", "expected a positive image size");
   if (!(hfov_deg > 0 && hfov_deg < 180)) throw UsageError("--hfov", "expected 0 < hfov < 180");
   if (!(clip_near > 0 && clip_far > clip_near && clip_far * 5000 <= 65535)) {
@@ -47,11 +52,39 @@ void ExploreOptions::Check() {
     view.plane_margin = 0.70711 * integrator.resolution;
     planner.collision_overshoot = 0.5;
     interest_rb_swap = true;
+    spin_levels = 4;
   }
   view.Check();
   planner.Check();
   utility_params.Check();
   integrator.Check();
+}
+
+namespace {
+
+// Position of take-off level j (0 = the lowest).
+Eigen::Vector3d LevelPosition(const ExploreOptions& o, const View& start, int j) {
+  if (o.spin_levels == 1) return start.position_W;
+  Eigen::Vector3d p = start.position_W + o.spin_shift * Eigen::Vector3d(j, -j, 0);
+  p.z() = o.spin_low + j * (start.position_W.z() - o.spin_low) / (o.spin_levels - 1);
+  return p;
+}
+
+}  // namespace
+
+std::vector<View> TakeOffViews(const ExploreOptions& options, const View& start) {
+  std::vector<View> views;
+  for (int j = 0; j < options.spin_levels; ++j) {
+    const Eigen::Vector3d p = LevelPosition(options, start, j);
+    for (int k = 0; k < options.spin_steps; ++k) {
+      views.push_back({p, start.yaw + 2 * std::numbers::pi * k / options.spin_steps});
+    }
+  }
+  return views;
+}
+
+View PlanningStart(const ExploreOptions& options, const View& start) {
+  return {LevelPosition(options, start, options.spin_levels - 1), start.yaw};
 }
 
 void ResolveInterest(ExploreOptions& options, const LabelSet& labels) {
@@ -114,6 +147,10 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   app::AddChoice(cli, "--compat", o.compat, kCompatNames,
                  "none | seed-code (the authors' utilities and map)");
   cli.add_option("--spin-steps", o.spin_steps, "Take-off: views turning on the spot");
+  cli.add_option("--spin-levels", o.spin_levels,
+                 "Take-off: turns at this many heights, from --spin-low up to the start's");
+  cli.add_option("--spin-low", o.spin_low, "Take-off: height of the lowest turn (m)");
+  cli.add_option("--spin-shift", o.spin_shift, "Take-off: each level shifted by (+s, -s, 0) (m)");
   cli.add_option("--width", o.width, "Image width in pixels");
   cli.add_option("--height", o.height, "Image height in pixels");
   cli.add_option("--hfov", o.hfov_deg, "Camera horizontal FOV (degrees)");

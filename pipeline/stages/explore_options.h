@@ -39,6 +39,12 @@ struct ExploreOptions {
   map::IntegratorOptions integrator;  // the loop's map and fusion (= semexp-fuse defaults)
   map::Compat compat = map::Compat::kNone;  // seed-code: the authors' utilities and map
   int spin_steps = 12;                 // take-off: views turning on the spot (iteration 0)
+  // The take-off turn at `spin_levels` heights (the authors' code: 4), from `spin_low` up to the
+  // start's height in equal steps, level j shifted by (j, -j, 0) x `spin_shift`; planning starts
+  // at the last level's position with the start's yaw.
+  int spin_levels = 1;
+  double spin_low = 0.05;   // m
+  double spin_shift = 0.2;  // m per level
   // The sensor (= semexp-simulate defaults) and the segmentation (= semexp-segment defaults).
   int width = 640;
   int height = 480;
@@ -59,6 +65,11 @@ struct ExploreOptions {
 
   void Check();  // applies compat and threads to the sub-options; throws UsageError
 };
+
+// The take-off turn's views from `start` (the world's start pose), in flight order, and the view
+// planning starts from after it.
+std::vector<planner::View> TakeOffViews(const ExploreOptions& options, const planner::View& start);
+planner::View PlanningStart(const ExploreOptions& options, const planner::View& start);
 
 // Sets the utility parameters' label sets from the class names (SVOI's interest classes; the
 // classes --interest-rb-swap leaves recognisable) against the world's label set. Throws

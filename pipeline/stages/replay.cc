@@ -219,7 +219,7 @@ void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
     visibility.Update(c);
   };
   std::vector<Score> scores;
-  View current{world.start_position, world.start_yaw};
+  View current = PlanningStart(explore, {world.start_position, world.start_yaw});
   std::vector<View> reseed;
   Progress progress("replay", recorded.size(), ctx.progress);
   for (const RecordedIteration& r : recorded) {

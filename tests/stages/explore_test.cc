@@ -187,6 +187,52 @@ TEST(Explore, SensingInFlightFramesAlongEachEdge) {
   EXPECT_EQ(verify.exit_code, 0) << verify.err;
 }
 
+// The take-off turn at several heights: level j at (0.2 j, -0.2 j) from the start, from 0.05 m
+// up to the start's height in equal steps; planning starts at the last level, and replay knows.
+TEST(Explore, TakeOffTurnAtFourHeights) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  ASSERT_EQ(RunStage("semexp-explore", "--quiet --world " + World("simple_room") +
+                                           " --iterations 3 --width 160 --height 120"
+                                           " --spin-levels 4 --spin-steps 3 --run " +
+                                           run.string())
+                .exit_code,
+            0);
+  const world::World world = world::LoadWorld(World("simple_room"));
+  const Eigen::Vector3d s = world.start_position;
+  db::Database database = db::Database::Open(run / "run.db");
+  auto q = database.Prepare(
+      "SELECT tx, ty, tz FROM frames WHERE iteration = 0 ORDER BY CAST(timestamp AS REAL)");
+  for (int j = 0; j < 4; ++j) {
+    const Eigen::Vector3d level(s.x() + 0.2 * j, s.y() - 0.2 * j, 0.05 + j * (s.z() - 0.05) / 3);
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_TRUE(q.Step());
+      EXPECT_LT((Eigen::Vector3d(q.Double(0), q.Double(1), q.Double(2)) - level).norm(), 1e-5)
+          << j << " " << k;
+    }
+  }
+  EXPECT_FALSE(q.Step());
+  // The first edge starts at the last level: at most one extension range (1 m) from it.
+  auto first = database.Prepare("SELECT x, y, z FROM iterations WHERE iteration = 1");
+  ASSERT_TRUE(first.Step());
+  const Eigen::Vector3d last_level(s.x() + 0.6, s.y() - 0.6, s.z());
+  EXPECT_LE((Eigen::Vector3d(first.Double(0), first.Double(1), first.Double(2)) - last_level).norm(),
+            1.0 + 1e-9);
+  const std::string quiet = "--quiet --run " + run.string();
+  for (const char* stage : {"semexp-segment", "semexp-annotate", "semexp-fuse"}) {
+    ASSERT_EQ(RunStage(stage, quiet).exit_code, 0) << stage;
+  }
+  const CommandResult verify = RunStage("semexp-replay", quiet + " --mode verify");
+  EXPECT_EQ(verify.exit_code, 0) << verify.err;
+  // A level outside the world's bounds is refused before any frame.
+  const CommandResult bad = RunStage("semexp-explore", "--quiet --world " + World("simple_room") +
+                                                           " --iterations 1 --spin-levels 4"
+                                                           " --spin-shift 50 --run " +
+                                                           (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("bounds: a take-off view lies outside"), std::string::npos) << bad.err;
+}
+
 // --compat seed-code turns on each of the authors' code's behaviours, each also its own option.
 TEST(ExploreOptions, SeedCodeTurnsOnEveryBehaviourOfTheAuthorsCode) {
   stages::ExploreOptions plain;
@@ -206,6 +252,8 @@ TEST(ExploreOptions, SeedCodeTurnsOnEveryBehaviourOfTheAuthorsCode) {
   EXPECT_EQ(seed.planner.collision_overshoot, 0.5);
   EXPECT_TRUE(seed.integrator.visits_reset);
   EXPECT_TRUE(seed.interest_rb_swap);
+  EXPECT_EQ(plain.spin_levels, 1);
+  EXPECT_EQ(seed.spin_levels, 4);
   EXPECT_EQ(seed.integrator.carve_range, 3);
   EXPECT_FALSE(seed.integrator.carve_far_points);
   // The swapped colours leave sofa and vase recognisable, whatever S is.
