@@ -20,7 +20,7 @@ struct VoxelCounts {
   }
   uint64_t known() const { return free + occupied(); }
   uint64_t total() const { return known() + unknown; }
-  // (free + occupied) / all (schemas/options.md, semexp-metrics).
+  // (free + occupied) / all (schemas/run_db.md, iteration_metrics).
   double coverage() const { return total() == 0 ? 0.0 : static_cast<double>(known()) / total(); }
 };
 
