@@ -61,6 +61,18 @@ std::string PlannerLog(const fs::path& run) {
   return log;
 }
 
+// The offline chain (segment, annotate, fuse with their defaults) rebuilds the loop's map
+// exactly, and replay reproduces every recorded decision on it.
+void ExpectOfflineChainReproducesTheLoop(const fs::path& run) {
+  const std::string quiet = "--quiet --run " + run.string();
+  for (const char* stage : {"semexp-segment", "semexp-annotate", "semexp-fuse"}) {
+    ASSERT_EQ(RunStage(stage, quiet).exit_code, 0) << stage;
+  }
+  EXPECT_EQ(Sha256File(run / "map" / "map.ot"), Sha256File(run / "map" / "explore_final.ot"));
+  const CommandResult verify = RunStage("semexp-replay", quiet + " --mode verify");
+  EXPECT_EQ(verify.exit_code, 0) << verify.err;
+}
+
 int64_t Count(const fs::path& run, const std::string& sql) {
   db::Database database = db::Database::Open(run / "run.db");
   auto q = database.Prepare(sql);
@@ -88,14 +100,8 @@ TEST(Explore, OfflineChainReproducesTheLoopsMapAndReplayVerifies) {
   TempDir dir;
   const fs::path run = dir / "run";
   ASSERT_EQ(RunStage("semexp-explore", SmallArgs(run)).exit_code, 0);
+  ExpectOfflineChainReproducesTheLoop(run);
   const std::string quiet = "--quiet --run " + run.string();
-  ASSERT_EQ(RunStage("semexp-segment", quiet).exit_code, 0);
-  ASSERT_EQ(RunStage("semexp-annotate", quiet).exit_code, 0);
-  ASSERT_EQ(RunStage("semexp-fuse", quiet).exit_code, 0);
-  EXPECT_EQ(Sha256File(run / "map" / "map.ot"), Sha256File(run / "map" / "explore_final.ot"));
-
-  const CommandResult verify = RunStage("semexp-replay", quiet + " --mode verify");
-  EXPECT_EQ(verify.exit_code, 0) << verify.err;
   const CommandResult cf = RunStage("semexp-replay", quiet + " --mode counterfactual");
   ASSERT_EQ(cf.exit_code, 0) << cf.err;
   EXPECT_EQ(Count(run, "SELECT count(DISTINCT utility) FROM candidate_scores"), 7);
@@ -178,13 +184,7 @@ TEST(Explore, SensingInFlightFramesAlongEachEdge) {
   EXPECT_EQ(next, frames.size());
   EXPECT_GT(in_flight, 8U);  // edges of up to 1 m take up to 4 s at 0.25 m/s
 
-  const std::string quiet = "--quiet --run " + run.string();
-  ASSERT_EQ(RunStage("semexp-segment", quiet).exit_code, 0);
-  ASSERT_EQ(RunStage("semexp-annotate", quiet).exit_code, 0);
-  ASSERT_EQ(RunStage("semexp-fuse", quiet).exit_code, 0);
-  EXPECT_EQ(Sha256File(run / "map" / "map.ot"), Sha256File(run / "map" / "explore_final.ot"));
-  const CommandResult verify = RunStage("semexp-replay", quiet + " --mode verify");
-  EXPECT_EQ(verify.exit_code, 0) << verify.err;
+  ExpectOfflineChainReproducesTheLoop(run);
 }
 
 // The take-off turn at several heights: level j at (0.2 j, -0.2 j) from the start, from 0.05 m
@@ -218,12 +218,7 @@ TEST(Explore, TakeOffTurnAtFourHeights) {
   const Eigen::Vector3d last_level(s.x() + 0.6, s.y() - 0.6, s.z());
   EXPECT_LE((Eigen::Vector3d(first.Double(0), first.Double(1), first.Double(2)) - last_level).norm(),
             1.0 + 1e-9);
-  const std::string quiet = "--quiet --run " + run.string();
-  for (const char* stage : {"semexp-segment", "semexp-annotate", "semexp-fuse"}) {
-    ASSERT_EQ(RunStage(stage, quiet).exit_code, 0) << stage;
-  }
-  const CommandResult verify = RunStage("semexp-replay", quiet + " --mode verify");
-  EXPECT_EQ(verify.exit_code, 0) << verify.err;
+  ExpectOfflineChainReproducesTheLoop(run);
   // A level outside the world's bounds is refused before any frame.
   const CommandResult bad = RunStage("semexp-explore", "--quiet --world " + World("simple_room") +
                                                            " --iterations 1 --spin-levels 4"
