@@ -9,21 +9,14 @@ namespace {
 
 constexpr int64_t kKeyOffset = 32768;  // OctoMap's tree_max_val at depth 16
 
-// A part with its world bounds, for a cheap rejection test.
-struct PartRef {
-  const world::Part* part;
-  uint32_t object;
-  world::Aabb bounds;
-};
-
 bool Near(const world::Aabb& bounds, const Eigen::Vector3d& p, double margin) {
   return (p.array() >= bounds.min.array() - margin).all() &&
          (p.array() <= bounds.max.array() + margin).all();
 }
 
-bool InsideAny(const std::vector<PartRef>& parts, const Eigen::Vector3d& p) {
-  for (const PartRef& ref : parts) {
-    if (Near(ref.bounds, p, 0) && ref.part->Contains(p)) return true;
+bool InsideAny(const std::vector<ObjectSolid>& solids, const Eigen::Vector3d& p) {
+  for (const ObjectSolid& solid : solids) {
+    if (solid.Contains(p)) return true;
   }
   return false;
 }
@@ -67,12 +60,6 @@ bool IsSurfaceVoxel(const world::Object& object, const Eigen::Vector3d& centre_W
 GroundTruth BuildGroundTruth(const world::World& world, double resolution) {
   GroundTruth gt;
   gt.grid = VoxelGrid::Of(world.bounds, resolution);
-  std::vector<PartRef> parts;
-  for (size_t o = 0; o < world.objects.size(); ++o) {
-    for (const world::Part& part : world.objects[o].parts) {
-      parts.push_back({&part, static_cast<uint32_t>(o), part.Bounds()});
-    }
-  }
   const std::vector<ObjectSolid> solids(world.objects.begin(), world.objects.end());
   gt.object_surface_voxels.assign(world.objects.size(), 0);
   const uint64_t n = gt.grid.size();
@@ -91,12 +78,12 @@ GroundTruth BuildGroundTruth(const world::World& world, double resolution) {
     }
     gt.surface_begin.push_back(static_cast<uint32_t>(gt.surface_objects.size()));
     // Strictly inside the solids: centre and its 6 face neighbours.
-    bool interior = InsideAny(parts, c);
+    bool interior = InsideAny(solids, c);
     for (int a = 0; a < 3 && interior; ++a) {
       for (double s : {-resolution, resolution}) {
         Eigen::Vector3d q = c;
         q[a] += s;
-        interior = interior && InsideAny(parts, q);
+        interior = interior && InsideAny(solids, q);
       }
     }
     if (interior) gt.observable[i] = 0;

@@ -31,6 +31,8 @@ class ObjectSolid {
 
   // Whether the cube of half edge `half` centred at `centre_W` intersects the solid's boundary.
   bool CubeCrossesSurface(const Eigen::Vector3d& centre_W, double half) const;
+  // Whether p_W lies in the solid (in some part).
+  bool Contains(const Eigen::Vector3d& p_W) const;
   // The world bounds of all parts.
   const world::Aabb& bounds() const { return bounds_; }
 
@@ -40,7 +42,6 @@ class ObjectSolid {
     Transform T_P_W;
     world::Aabb bounds;
   };
-  bool Contains(const Eigen::Vector3d& p_W) const;
   bool HoldsSolid(const Eigen::Vector3d& c_W, double half, int depth) const;
   bool HoldsOutside(const Eigen::Vector3d& c_W, double half, int depth) const;
 
