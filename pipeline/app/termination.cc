@@ -23,15 +23,12 @@ constexpr int kStopSignal = SIGUSR2;
 // progress keeps the previous output there). Each is renamed first, so the stage's threads,
 // still running, can no longer write into it, then removed; rounds repeat until none is left.
 void RemoveOwnStaging(const fs::path& dir) {
-  const std::string suffix = ".tmp-" + std::to_string(::getpid());
   for (int round = 0; round < 20; ++round) {
     std::vector<fs::path> staged;
     std::error_code ec;
     for (auto it = fs::recursive_directory_iterator(dir, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-      const std::string name = it->path().filename().string();
-      if (name.size() > suffix.size() &&
-          name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      if (IsOwnStagingName(it->path().filename().string())) {
         staged.push_back(it->path());
         it.disable_recursion_pending();
       }

@@ -76,6 +76,12 @@ fs::path StagingName(const fs::path& target) {
 
 bool IsStagingName(std::string_view name) { return name.find(kStagingInfix) != name.npos; }
 
+bool IsOwnStagingName(std::string_view name) {
+  std::string suffix(kStagingInfix);
+  suffix += std::to_string(::getpid());
+  return name.size() > suffix.size() && name.ends_with(suffix);
+}
+
 std::string PublishedPath(const std::string& path) {
   static const std::regex kStaged(R"((^|/)\.([^/]+)\.tmp-[0-9]+(/|$))");
   return std::regex_replace(path, kStaged, "$1$2$3");

@@ -37,6 +37,9 @@ fs::path StagingName(const fs::path& target);
 // listings skip them.
 bool IsStagingName(std::string_view name);
 
+// Whether a name is a staging name of this process (.NAME.tmp-<our pid>, not its .old).
+bool IsOwnStagingName(std::string_view name);
+
 // `path` with every staging name in it replaced by its target (RUN/.map.tmp-123/map.ot becomes
 // RUN/map/map.ot): errors name the output the user knows, not the staged one that is gone.
 std::string PublishedPath(const std::string& path);

@@ -124,6 +124,11 @@ TEST(Fs, OneStagingNameForFilesAndDirectories) {
   EXPECT_TRUE(IsStagingName(".flight.tmp-12"));
   EXPECT_TRUE(IsStagingName(".map.tmp-12.old"));
   EXPECT_FALSE(IsStagingName("map.ot"));
+  EXPECT_TRUE(IsOwnStagingName(StagingName("run/map").filename().string()));
+  EXPECT_FALSE(IsOwnStagingName(StagingName("run/map").filename().string() + ".old"));
+  std::string other_process = ".map.tmp-";
+  other_process += std::to_string(::getpid() + 1);
+  EXPECT_FALSE(IsOwnStagingName(other_process));
   EXPECT_EQ(PublishedPath("run/.map.tmp-123/map.ot"), "run/map/map.ot");
   EXPECT_EQ(PublishedPath("run/map/.explore_final.ot.tmp-9"), "run/map/explore_final.ot");
   EXPECT_EQ(PublishedPath("run/map/map.ot"), "run/map/map.ot");
