@@ -11,18 +11,21 @@
 #include "pipeline/db/stage_runs.h"
 #include "pipeline/db/voxel_updates.h"
 #include "pipeline/io/run_layout.h"
+#include "pipeline/stages/map_record.h"
 
 namespace semexp::audit {
 
 std::map<int64_t, std::string> FuseModes(db::Database& database) {
   std::map<int64_t, std::string> modes;
-  for (const db::RecordedRun& run : db::RunsOf(database, "fuse")) {
-    std::string mode = "unknown";
-    const nlohmann::json options = nlohmann::json::parse(run.options_json, nullptr, false);
-    if (options.is_object() && options.contains("fusion") && options["fusion"].is_string()) {
-      mode = options["fusion"].get<std::string>();
+  for (const char* stage : {"fuse", "explore"}) {  // explore's with --publish-map
+    for (const db::RecordedRun& run : db::RunsOf(database, stage)) {
+      std::string mode = "unknown";
+      const nlohmann::json options = nlohmann::json::parse(run.options_json, nullptr, false);
+      if (options.is_object() && options.contains("fusion") && options["fusion"].is_string()) {
+        mode = options["fusion"].get<std::string>();
+      }
+      modes[run.id] = mode;
     }
-    modes[run.id] = mode;
   }
   return modes;
 }
@@ -30,24 +33,25 @@ std::map<int64_t, std::string> FuseModes(db::Database& database) {
 RunHistory RunHistory::Open(db::Database& database, const fs::path& run_dir) {
   const io::RunLayout run(run_dir);
   const std::string db_file = run.db().string();
-  if (!app::RecordedOptionsJson(database, "fuse")) {
+  const std::optional<stages::MapRecord> fused = stages::RecordedMap(database, run_dir);
+  if (!fused) {
     const bool clouds = fs::is_directory(run.clouds());
     throw Error(db_file, "voxel_updates",
                 std::string("no voxel history: the run was never fused (run ") +
                     (clouds ? "semexp-fuse" : "semexp-segment, semexp-annotate, then semexp-fuse") +
                     " first)");
   }
-  const stages::FuseOptions fuse = stages::RecordedFuseOptions(database, run_dir);
-  Require(fuse.history, db_file, "voxel_updates",
-          "no voxel history: the last semexp-fuse ran with --history false (rerun semexp-fuse "
-          "--history true)");
+  const std::string stage = "semexp-" + fused->stage;
+  Require(fused->published.history, db_file, "voxel_updates",
+          "no voxel history: the last " + stage + " ran with --history false (rerun " + stage +
+              " --history true)");
   Require(db::HasVoxelUpdates(database), db_file, "voxel_updates",
-          "empty: the last semexp-fuse recorded no labelled voxel (its clouds carry no labels: "
-          "run semexp-segment with a backend other than none, then semexp-annotate and "
-          "semexp-fuse)");
+          "empty: the last " + stage +
+              " recorded no labelled voxel (its frames carry no labels: run semexp-segment with a "
+              "backend other than none, then semexp-annotate and semexp-fuse)");
   io::Flight flight = io::ReadFlight(run.flight());
   LabelSet labels = LabelSet::LoadNamed(flight.label_set);
-  return {database, run_dir, fuse.integrator.resolution, std::move(labels), std::move(flight)};
+  return {database, run_dir, fused->integrator.resolution, std::move(labels), std::move(flight)};
 }
 
 RunHistory::RunHistory(db::Database& database, fs::path run_dir, double resolution, LabelSet labels,

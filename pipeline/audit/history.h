@@ -12,18 +12,18 @@
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
 #include "pipeline/io/run_layout.h"
-#include "pipeline/stages/fuse.h"
 
 namespace semexp::audit {
 
 namespace fs = std::filesystem;
 
-// The fusion mode (the recorded --fusion) of every semexp-fuse stage run in run.db, by
-// stage_runs.id: what voxel_updates.stage_run_id points to.
+// The fusion mode (the recorded --fusion) of every semexp-fuse and semexp-explore stage run in
+// run.db, by stage_runs.id: what voxel_updates.stage_run_id points to.
 std::map<int64_t, std::string> FuseModes(db::Database& database);
 
-// The voxel history of a run as the audit reads it: RUN/run.db's voxel_updates (what the run's
-// last successful semexp-fuse recorded), the grid it was fused on (its recorded --resolution), the
+// The voxel history of a run as the audit reads it: RUN/run.db's voxel_updates (what the stage run
+// that published the map recorded: semexp-fuse, or semexp-explore --publish-map), the grid it was
+// fused on (its recorded --resolution), the
 // label set and the flight (for class names and, where run.db has no frames rows, poses).
 class RunHistory {
  public:

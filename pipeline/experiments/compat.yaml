@@ -6,10 +6,8 @@ name: compat
 world: data/worlds/paper_house.json
 seeds: [1]
 stages:
-  explore: {iterations: 120, compat: seed-code, sense_in_flight: true, sense_rate: 1}
-  segment: {backend: synthetic}
-  annotate: {keep_segmentation: false}
-  fuse: {fusion: max, compat: seed-code, keep_clouds: false}
+  explore: {iterations: 120, compat: seed-code, sense_in_flight: true, sense_rate: 1,
+            publish_map: true}  # the authors' map (carve 3 m, far points ignored), published
   replay: {mode: verify}
   metrics: {}
   render: {}

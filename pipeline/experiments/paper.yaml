@@ -9,10 +9,10 @@ stages:                    # per run, in order; options as on each stage's comma
   # Sensing in flight at 1 frame per second of flight: the authors' camera gave 5 Hz, but their
   # semantic octree absorbed about one insertion per second, so about one frame per second
   # reached their map (edges take up to 4 s at 0.25 m/s, longer when the yaw turns).
-  explore: {iterations: 120, sense_in_flight: true, sense_rate: 1}
-  segment: {backend: synthetic}
-  annotate: {keep_segmentation: false}   # intermediates: removed once consumed (a rerun
-  fuse: {fusion: max, keep_clouds: false}  # of a stage re-makes them first)
+  # The loop's map is published as RUN/map (max fusion, the voxel history): byte for byte what
+  # segment {backend: synthetic}, annotate and fuse {fusion: max} make of the flight, without
+  # that second pass (docs/architecture.md; docs/workflow.md shows the offline chain).
+  explore: {iterations: 120, sense_in_flight: true, sense_rate: 1, publish_map: true}
   replay: {mode: verify}
   metrics: {}
   render: {}

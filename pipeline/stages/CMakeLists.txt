@@ -11,11 +11,13 @@ endfunction()
 semexp_stage_body(simulate SOURCES simulate.cc LIBS semexp_sensor semexp_world semexp_render)
 semexp_stage_body(segment SOURCES segment.cc LIBS semexp_segmentation)
 semexp_stage_body(annotate SOURCES annotate.cc LIBS semexp_cloud)
-semexp_stage_body(fuse SOURCES fuse.cc LIBS semexp_map)
+# What a fused map publishes under RUN/map: semexp-fuse's and explore --publish-map's.
+semexp_stage_body(fused_map SOURCES fused_map.cc LIBS semexp_map)
+semexp_stage_body(fuse SOURCES fuse.cc LIBS semexp_stage_fused_map)
 # Explore's options alone, for the stages that re-read what an explored run recorded.
 semexp_stage_body(explore_options SOURCES explore_options.cc LIBS semexp_planner semexp_map)
 semexp_stage_body(explore SOURCES explore.cc
-  LIBS semexp_stage_explore_options semexp_planner semexp_sensor semexp_segmentation semexp_cloud semexp_world semexp_render)
+  LIBS semexp_stage_explore_options semexp_stage_fused_map semexp_planner semexp_sensor semexp_segmentation semexp_cloud semexp_world semexp_render)
 semexp_stage_body(replay SOURCES replay.cc
   LIBS semexp_stage_explore_options semexp_stage_map_states semexp_planner)
 # The map states of a fused run (its map-state log), for every stage after fuse.
@@ -23,9 +25,11 @@ semexp_stage_body(map_states SOURCES run_map_states.cc LIBS semexp_map)
 semexp_stage_body(metrics SOURCES metrics.cc LIBS semexp_metrics semexp_stage_map_states)
 semexp_stage_body(render SOURCES render.cc render_plots.cc
   LIBS semexp_render semexp_plot semexp_stage_map_states)
-semexp_stage_body(report SOURCES report.cc
-  LIBS semexp_report semexp_stage_explore_options semexp_stage_fuse)
+# Which stage run published a run's map, and its options (fuse's, or explore's --publish-map).
+semexp_stage_body(map_record SOURCES map_record.cc
+  LIBS semexp_stage_explore_options semexp_stage_fuse)
+semexp_stage_body(report SOURCES report.cc LIBS semexp_report semexp_stage_map_record)
 semexp_stage_body(audit SOURCES audit.cc audit_voxel.cc audit_flips.cc audit_object.cc
-  LIBS semexp_audit semexp_stage_fuse)
+  LIBS semexp_audit semexp_stage_map_record)
 semexp_stage_body(experiment SOURCES experiment.cc
   LIBS yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,12 +1,11 @@
 #include "pipeline/stages/explore.h"
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <system_error>
@@ -25,6 +24,7 @@
 #include "pipeline/io/pcd.h"
 #include "pipeline/io/trajectory.h"
 #include "pipeline/io/map_io.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/planner/gains.h"
 #include "pipeline/planner/visibility.h"
 #include "pipeline/render/renderer.h"
@@ -135,6 +135,12 @@ struct SceneRenderer {
   render::Renderer renderer;
 };
 
+std::unique_ptr<FusedMapPublisher> PublisherOf(const ExploreOptions& options,
+                                               map::SemanticOcTree& tree, app::StageContext& ctx) {
+  if (!options.publish_map) return nullptr;
+  return std::make_unique<FusedMapPublisher>(tree, options.integrator, options.published, ctx);
+}
+
 // One explore run: the set-up, the views captured, the planning loop and its outputs.
 class Exploration {
  public:
@@ -154,6 +160,7 @@ class Exploration {
         visibility_(tree_, world_.bounds, options_.view, EvaluatorFromName(options_.evaluator), {},
                     options_.threads),
         staging_(ctx_.run_dir / "flight"),
+        published_(PublisherOf(options_, tree_, ctx_)),
         writer_(staging_.path(), MakeHeader(camera_, world_)),
         current_{world_.start_position, world_.start_yaw} {}
 
@@ -185,10 +192,16 @@ class Exploration {
     const segmentation::FrameSegmentation seg = segmentation::SegmentSynthetic(
         noise_, camera_, sensed.labels, sensed.depth,
         segmentation::FrameSeed(options_.segment_seed, frame.timestamp));
-    changes_.clear();
-    integrator_.Integrate(cloud::Backproject(camera_, T_W_C, sensed.depth, &seg, annotate_),
-                          nullptr, &changes_);
-    visibility_.Update(changes_);
+    const cloud::AnnotatedCloud cloud =
+        cloud::Backproject(camera_, T_W_C, sensed.depth, &seg, annotate_);
+    if (published_) {
+      visibility_.Update(
+          published_->Fuse(integrator_, cloud, static_cast<uint32_t>(frame_index_ - 1), frame));
+    } else {
+      changes_.clear();
+      integrator_.Integrate(cloud, nullptr, &changes_);
+      visibility_.Update(changes_);
+    }
     writer_.AddFrame(frame, sensed.rgb, sensed.depth, &sensed.labels, &sensed.instances);
   }
 
@@ -263,9 +276,8 @@ class Exploration {
   void Publish() {
     const int64_t run_id = ctx_.run->id();
     writer_.Finish();
-    const fs::path map_dir = ctx_.run_dir / "map";
-    EnsureWritableDir(map_dir);
-    const fs::path final_map = map_dir / "explore_final.ot";
+    const fs::path final_map = io::RunLayout(ctx_.run_dir).map().explore_final_ot();
+    EnsureWritableDir(final_map.parent_path());
     StagingFile staged_map(final_map);
     io::WriteSemanticTree(tree_, staged_map.path());
     {
@@ -281,13 +293,16 @@ class Exploration {
     }
     staging_.Commit();
     staged_map.Commit();
+    // The published map/ replaces the old one whole, explore_final.ot included.
+    if (published_) published_->Commit(labels_, final_map);
     WriteFileAtomic(ctx_.run_dir / "world.json", world_text_);
 
     ctx_.run->AddOutputsUnder(ctx_.run_dir / "flight");
     ctx_.run->AddArtifact(db::Role::kOut, final_map);
     ctx_.run->AddArtifact(db::Role::kOut, ctx_.run_dir / "world.json");
     ctx_.Log(std::to_string(last_recorded_) + " iterations (" + reason_ + "), " +
-             std::to_string(frame_index_) + " frames, map " + final_map.string());
+             std::to_string(frame_index_) + " frames, map " + final_map.string() +
+             (published_ ? " (published as RUN/map)" : ""));
   }
 
   // Set-up, in construction order.
@@ -306,6 +321,7 @@ class Exploration {
   Visibility visibility_;
   std::vector<map::NodeChange> changes_;
   StagingDir staging_;
+  std::unique_ptr<FusedMapPublisher> published_;  // with --publish-map
   io::FlightWriter writer_;
 
   // The loop's state.

@@ -45,6 +45,7 @@ void ExploreOptions::Check() {
   if (!(flight_speed > 0)) throw UsageError("--flight-speed", "expected > 0 (m/s)");
   if (!(yaw_rate > 0)) throw UsageError("--yaw-rate", "expected > 0 (rad/s)");
   if (threads < 1 || threads > 64) throw UsageError("--threads", "expected 1 to 64");
+  if (published.snapshot_every < 1) throw UsageError("--snapshot-every", "expected >= 1");
   integrator.threads = threads;
   map::ApplyCompat(compat, integrator);
   if (compat == map::Compat::kSeedCode) {  // the authors' utilities and planner too
@@ -169,6 +170,13 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--yaw-rate", o.yaw_rate, "Turn rate along an edge (rad/s)");
   cli.add_option("--threads", o.threads,
                  "Threads for fusion and gain evaluation (results identical for any count)");
+  cli.add_option("--publish-map", o.publish_map,
+                 "Publish the loop's map as RUN/map, as segment, annotate and fuse with the "
+                 "loop's options would (true|false)");
+  cli.add_option("--snapshot-every", o.published.snapshot_every,
+                 "With --publish-map: snapshot every N iterations (and after the last)");
+  cli.add_option("--history", o.published.history,
+                 "With --publish-map: record voxel updates in run.db (true|false)");
 }
 
 ExploreOptions RecordedExploreOptions(db::Database& database,

@@ -14,6 +14,7 @@
 #include "pipeline/planner/utility.h"
 #include "pipeline/planner/view.h"
 #include "pipeline/planner/visibility.h"
+#include "pipeline/stages/fused_map.h"
 
 namespace semexp::db {
 class Database;
@@ -62,6 +63,10 @@ struct ExploreOptions {
   double yaw_rate = 0.5;       // rad/s
   int threads = 2;            // fusion and gain threads; flight, map and log identical for any
   bool interest_rb_swap = false;  // the authors' bug: SVOI recognises only sofa and vase
+  // Publish the loop's map as RUN/map (log, snapshots, voxel history, maps): byte for byte what
+  // segment, annotate and fuse with the loop's options would make, without that second pass.
+  bool publish_map = false;
+  FusedMapOptions published;  // with publish_map: snapshots and voxel history (= semexp-fuse's)
 
   void Check();  // applies compat and threads to the sub-options; throws UsageError
 };

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "pipeline/map/integrator.h"
+#include "pipeline/stages/fused_map.h"
 
 namespace semexp::db {
 class Database;
@@ -20,8 +21,7 @@ namespace semexp::stages {
 // Options of semexp-fuse (defaults = the paper; schemas/options.md).
 struct FuseOptions {
   map::IntegratorOptions integrator;  // occupancy, ranges, fusion (max | bayes) and its parameters
-  int snapshot_every = 10;  // write map/snapshots/iter_NNNN.ot every N iterations (and the last)
-  bool history = true;      // record every semantic voxel update in run.db voxel_updates
+  FusedMapOptions published;  // snapshots and voxel history
   bool keep_clouds = true;  // false: remove RUN/clouds once the map and its log are published
   map::Compat compat = map::Compat::kNone;  // seed-code: carve 3 m, far points ignored
 

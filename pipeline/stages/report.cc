@@ -16,7 +16,7 @@
 #include "pipeline/report/html.h"
 #include "pipeline/report/table4.h"
 #include "pipeline/stages/explore_options.h"
-#include "pipeline/stages/fuse.h"
+#include "pipeline/stages/map_record.h"
 #include "pipeline/stages/map_choices.h"
 
 namespace semexp::stages {
@@ -36,8 +36,8 @@ RunConfiguration RecordedConfiguration(db::Database& db, const fs::path& run_dir
     c.seed = static_cast<int64_t>(explore.seed);
     c.compat = app::ChoiceName(kCompatNames, explore.compat);
   }
-  if (app::RecordedOptionsJson(db, "fuse")) {
-    c.fusion = app::ChoiceName(kFusionNames, RecordedFuseOptions(db, run_dir).integrator.fusion);
+  if (const std::optional<MapRecord> fused = RecordedMap(db, run_dir)) {
+    c.fusion = app::ChoiceName(kFusionNames, fused->integrator.fusion);
   }
   return c;
 }

@@ -187,6 +187,92 @@ TEST(Explore, SensingInFlightFramesAlongEachEdge) {
   ExpectOfflineChainReproducesTheLoop(run);
 }
 
+// Every file under `dir` (relative name → sha256).
+std::map<std::string, std::string> FileHashes(const fs::path& dir) {
+  std::map<std::string, std::string> hashes;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) hashes[fs::relative(e.path(), dir).string()] = Sha256File(e.path());
+  }
+  return hashes;
+}
+
+// The voxel history without the stage run that recorded it, in recording order.
+std::string VoxelHistory(const fs::path& run) {
+  db::Database database = db::Database::Open(run / "run.db");
+  std::string rows;
+  auto q = database.Prepare(
+      "SELECT frame, iteration, key_x, key_y, key_z, coalesce(observed_class, -1),"
+      " coalesce(observed_conf, -1), coalesce(fused_class, -1), coalesce(fused_conf, -1), visits,"
+      " occupancy FROM voxel_updates ORDER BY id");
+  while (q.Step()) {
+    rows += q.Text(0);
+    for (int c = 1; c < 11; ++c) {
+      rows += ' ';
+      rows += std::to_string(q.Double(c));
+    }
+    rows += "\n";
+  }
+  return rows;
+}
+
+// --publish-map: the loop's map, snapshots, map-state log and voxel history are byte for byte
+// what segment, annotate and fuse make of the flight; the stages after fuse and the audit work
+// from it alone, and a fuse run later takes the map over.
+TEST(Explore, PublishedMapIsTheOfflineChains) {
+  TempDir dir;
+  const fs::path loop = dir / "loop";
+  const fs::path chain = dir / "chain";
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(loop) +
+                                           " --sense-in-flight true --sense-rate 2 "
+                                           "--publish-map true --snapshot-every 3")
+                .exit_code,
+            0);
+  EXPECT_FALSE(fs::exists(loop / "segmentation"));
+  EXPECT_FALSE(fs::exists(loop / "clouds"));
+  ASSERT_TRUE(fs::exists(loop / "map" / "changes.log"));
+  fs::copy(loop, chain, fs::copy_options::recursive);
+  fs::remove_all(chain / "map");  // but the loop's own map, which fuse keeps
+  fs::create_directories(chain / "map");
+  fs::copy_file(loop / "map" / "explore_final.ot", chain / "map" / "explore_final.ot");
+  {
+    db::Database database = db::Database::Open(chain / "run.db");
+    database.Exec("DELETE FROM voxel_updates");
+  }
+  const std::string in_chain = "--quiet --run " + chain.string();
+  for (const char* stage : {"semexp-segment", "semexp-annotate"}) {
+    ASSERT_EQ(RunStage(stage, in_chain).exit_code, 0) << stage;
+  }
+  ASSERT_EQ(RunStage("semexp-fuse", in_chain + " --snapshot-every 3").exit_code, 0);
+  std::map<std::string, std::string> published = FileHashes(loop / "map");
+  std::map<std::string, std::string> fused = FileHashes(chain / "map");
+  EXPECT_EQ(published, fused);
+  EXPECT_EQ(published.count("snapshots/iter_0003.ot"), 1U);
+  EXPECT_EQ(published.count("snapshots/iter_0008.ot"), 1U);  // the last iteration
+  EXPECT_EQ(published.count("snapshots/iter_0004.ot"), 0U);
+  const std::string history = VoxelHistory(loop);
+  EXPECT_GT(CountLines(history), 1000);
+  EXPECT_EQ(history, VoxelHistory(chain));
+
+  const std::string in_loop = "--quiet --run " + loop.string();
+  const CommandResult verify = RunStage("semexp-replay", in_loop + " --mode verify");
+  EXPECT_EQ(verify.exit_code, 0) << verify.err;
+  ASSERT_EQ(RunStage("semexp-metrics", in_loop).exit_code, 0);
+  ASSERT_EQ(RunStage("semexp-metrics", in_chain).exit_code, 0);
+  EXPECT_EQ(ReadText(loop / "metrics" / "iterations.csv"),
+            ReadText(chain / "metrics" / "iterations.csv"));
+  // The audit names the stage run that recorded the history and its fusion.
+  const CommandResult flips = RunStage("semexp-audit", "--run " + loop.string() + " flips");
+  ASSERT_EQ(flips.exit_code, 0) << flips.err;
+  EXPECT_NE(flips.out.find(" max\n"), std::string::npos) << flips.out;
+  EXPECT_EQ(flips.out.find("unknown"), std::string::npos) << flips.out;
+
+  // A later explore without --publish-map leaves no map stage for a new flight's audit.
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(loop, 2)).exit_code, 0);
+  const CommandResult stale = RunStage("semexp-audit", "--run " + loop.string() + " flips");
+  EXPECT_EQ(stale.exit_code, 1);
+  EXPECT_NE(stale.err.find("never fused"), std::string::npos) << stale.err;
+}
+
 // The take-off turn at several heights: level j at (0.2 j, -0.2 j) from the start, from 0.05 m
 // up to the start's height in equal steps; planning starts at the last level, and replay knows.
 TEST(Explore, TakeOffTurnAtFourHeights) {
