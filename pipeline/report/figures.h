@@ -21,7 +21,7 @@ struct FigureRef {
 struct MeanSeries {
   std::vector<double> x, mean, low, high;
 };
-// Coverage of the bounds box in % after iteration row `index` (a MeanOverRuns value).
+// PaperCoverage in % after iteration row `index` (a MeanOverRuns value).
 double CoveragePercent(const RunData& run, size_t index, const void* arg);
 
 MeanSeries MeanOverRuns(const Group& group,

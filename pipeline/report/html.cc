@@ -22,7 +22,7 @@ figure { margin: 0; flex: 1 1 30em; max-width: 100%; }
 figure img { width: 100%; border: 1px solid #eee; }
 figcaption { font-size: .9em; color: #444; }
 .maps figure { flex: 1 1 22em; }
-.agree { color: #1a7f37; } .disagree { color: #b3261e; }
+.agree { color: #1a7f37; } .disagree { color: #b3261e; } .cannot { color: #6b5b00; }
 pre { background: #f6f6f6; padding: .6em; overflow-x: auto; font-size: .85em; }
 code { font-size: .9em; } .status { color: #666; font-size: .85em; }
 )";
@@ -82,13 +82,32 @@ std::string TableSection(const IndexPage& page) {
 
 std::string FindingsSection(const IndexPage& page) {
   if (page.findings.empty()) return "";
-  std::string h = "<h2 id=\"findings\">The paper's claims, checked on these runs</h2>\n<ul>\n";
+  std::string h =
+      "<h2 id=\"findings\">The paper's claims, checked on these runs</h2>\n"
+      "<p>Per claim one difference per seed, signed so that positive is what the paper claims; "
+      "configurations are paired by seed. Mean with its 95 % interval, the two-sided sign-flip "
+      "test of a zero mean and Holm's correction over these claims (level 0.05): a verdict "
+      "needs the corrected test to reject, except that \"detects all objects\" agrees when every "
+      "one of two or more seeds detects them all. One seed can only say \"cannot tell\".</p>\n"
+      "<table id=\"findings-table\">\n<tr><th>claim</th><th>these runs</th><th>seeds</th>"
+      "<th>difference (95 % interval)</th><th>p</th><th>p (Holm)</th><th>verdict</th></tr>\n";
   for (const Finding& f : page.findings) {
-    h += std::string("<li class=\"") + (f.agrees ? "agree" : "disagree") + "\">" +
-         (f.agrees ? "&#10003; agrees: " : "&#10007; disagrees: ") + HtmlEscape(f.claim) +
-         " &mdash; <span style=\"color:#222\">" + HtmlEscape(f.ours) + "</span></li>\n";
+    const Summary& d = f.difference;
+    std::string diff = FormatFixed(d.mean, 2) + " " + f.unit;
+    if (d.n > 1) {
+      diff += " (" + FormatFixed(d.mean - d.half_width, 2) + " to " +
+              FormatFixed(d.mean + d.half_width, 2) + ")";
+    }
+    const char* cls = f.verdict == Verdict::kAgrees      ? "agree"
+                      : f.verdict == Verdict::kDisagrees ? "disagree"
+                                                         : "cannot";
+    h += std::string("<tr class=\"") + cls + "\"><td>" + HtmlEscape(f.claim) + "</td><td>" +
+         HtmlEscape(f.ours) + "</td><td>" + HoldsText(f) + "</td><td>" +
+         HtmlEscape(diff) + "</td><td>" + FormatFixed(f.p, 3) + "</td><td>" +
+         FormatFixed(f.p_holm, 3) + "</td><td>" + VerdictName(f.verdict) + "</td></tr>\n";
   }
-  return h + "</ul>\n";
+  return h + "</table>\n<p><a href=\"findings.csv\">findings.csv</a> · "
+             "<a href=\"findings.md\">findings.md</a></p>\n";
 }
 
 std::string FigureLinks(const std::string& name) {

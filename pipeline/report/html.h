@@ -7,18 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/report/claims.h"
 #include "pipeline/report/figures.h"
 #include "pipeline/report/run_data.h"
 #include "pipeline/report/table4.h"
 
 namespace semexp::report {
-
-// A claim of the paper checked against these runs.
-struct Finding {
-  std::string claim;  // what the paper says
-  std::string ours;   // what these runs show
-  bool agrees = false;
-};
 
 struct MapFigure {
   std::string label;  // "svoi, seed 1"

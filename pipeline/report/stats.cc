@@ -1,7 +1,10 @@
 #include "pipeline/report/stats.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <numeric>
 
 namespace semexp::report {
 
@@ -30,6 +33,45 @@ Summary Summarize(const std::vector<double>& values) {
   const double sd = std::sqrt(ss / (s.n - 1));
   s.half_width = StudentT975(s.n - 1) * sd / std::sqrt(static_cast<double>(s.n));
   return s;
+}
+
+double SignFlipPValue(const std::vector<double>& d) {
+  std::vector<double> a;
+  double observed = 0;
+  for (double v : d) {
+    if (v != 0) a.push_back(std::abs(v));
+    observed += v;
+  }
+  if (a.empty()) return 1.0;
+  observed = std::abs(observed);
+  const double eps = 1e-9 * std::accumulate(a.begin(), a.end(), 0.0);  // sums equal up to rounding
+  const size_t n = a.size();
+  if (n > 20) {
+    double ss = 0;
+    for (double v : a) ss += v * v;
+    return std::min(1.0, std::erfc(observed / std::sqrt(2 * ss)));
+  }
+  uint64_t at_least = 0;
+  for (uint64_t signs = 0; signs < (uint64_t{1} << n); ++signs) {
+    double sum = 0;
+    for (size_t i = 0; i < n; ++i) sum += (signs >> i & 1U) != 0 ? -a[i] : a[i];
+    if (std::abs(sum) >= observed - eps) ++at_least;
+  }
+  return static_cast<double>(at_least) / static_cast<double>(uint64_t{1} << n);
+}
+
+std::vector<double> HolmAdjust(const std::vector<double>& p) {
+  std::vector<size_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return p[a] < p[b]; });
+  std::vector<double> adjusted(p.size());
+  double running = 0;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const double scaled = static_cast<double>(order.size() - k) * p[order[k]];
+    running = std::max(running, std::min(1.0, scaled));
+    adjusted[order[k]] = running;
+  }
+  return adjusted;
 }
 
 }  // namespace semexp::report

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <map>
-#include <set>
 
 #include "pipeline/app/cli.h"
 #include "pipeline/app/recorded_options.h"
@@ -12,6 +11,7 @@
 #include "pipeline/core/paths.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/io/run_layout.h"
+#include "pipeline/report/claims.h"
 #include "pipeline/report/figures.h"
 #include "pipeline/report/html.h"
 #include "pipeline/report/table4.h"
@@ -40,100 +40,6 @@ RunConfiguration RecordedConfiguration(db::Database& db, const fs::path& run_dir
     c.fusion = app::ChoiceName(kFusionNames, fused->integrator.fusion);
   }
   return c;
-}
-
-const Group* Find(const std::vector<Group>& groups, const std::string& name) {
-  for (const Group& g : groups) {
-    if (g.configuration == name && g.runs.front()->PaperSetup()) return &g;
-  }
-  return nullptr;
-}
-
-std::string Pct(double v) { return FormatFixed(v, 1) + " %"; }
-
-double MeanFinal(const Group& g, double (*f)(const RunData&)) {
-  double sum = 0;
-  for (const RunData* r : g.runs) sum += f(*r);
-  return sum / static_cast<double>(g.runs.size());
-}
-double FinalCoverage(const RunData& r) {
-  return CoveragePercent(r, r.iterations.size() - 1, nullptr);
-}
-double Detected(const RunData& r) { return r.detected(); }
-double Sufficient(const RunData& r) { return r.sufficiently_labelled(); }
-
-// First iteration at which the group's mean coverage reaches `percent`, or -1.
-int FirstReaching(const Group& g, double percent) {
-  const MeanSeries m = MeanOverRuns(g, CoveragePercent, nullptr);
-  for (size_t i = 0; i < m.x.size(); ++i) {
-    if (m.mean[i] >= percent) return static_cast<int>(m.x[i]);
-  }
-  return -1;
-}
-
-// The paper's claims (§4.2) that these runs can confirm or contradict.
-std::vector<Finding> CheckClaims(const std::vector<Group>& groups) {
-  std::vector<Finding> out;
-  for (const char* name : {"volumetric", "svoi"}) {
-    if (const Group* g = Find(groups, name)) {
-      const double c = MeanFinal(*g, FinalCoverage);
-      out.push_back({std::string(name) + " covers at least 85 % of the house",
-                     name + std::string(": ") + Pct(c), c >= 85.0});
-    }
-  }
-  for (const char* name : {"volumetric", "svv", "svoi"}) {
-    if (const Group* g = Find(groups, name)) {
-      const double d = MeanFinal(*g, Detected);
-      const size_t n = g->runs.front()->objects.size();
-      if (n == 0) continue;
-      // Name what was missed: usually a small object seen only from afar (few voxels).
-      std::set<std::string> missed;
-      for (const RunData* r : g->runs) {
-        for (const ObjectRow& o : r->objects) {
-          if (!o.detected) {
-            missed.insert(o.name + " (" + std::to_string(o.occupied_with_class) + " of " +
-                          std::to_string(o.surface_voxels) + " surface voxels with its class)");
-          }
-        }
-      }
-      std::string ours = std::string(name) + ": " + FormatFixed(d, 1) + " of " + std::to_string(n);
-      if (!missed.empty()) {
-        ours += "; not detected:";
-        for (const std::string& m : missed) ours += " " + m;
-      }
-      out.push_back(
-          {std::string(name) + " detects all objects", ours, d >= static_cast<double>(n)});
-    }
-  }
-  if (const Group* vol = Find(groups, "volumetric")) {
-    const double v = MeanFinal(*vol, FinalCoverage);
-    for (const char* name : {"pure_entropy", "average_entropy", "occlusion_aware"}) {
-      if (const Group* g = Find(groups, name)) {
-        const double c = MeanFinal(*g, FinalCoverage);
-        out.push_back({std::string(name) + " covers less than volumetric",
-                       std::string(name) + " " + Pct(c) + ", volumetric " + Pct(v), c < v});
-      }
-    }
-  }
-  const Group* svoi = Find(groups, "svoi");
-  const Group* person = Find(groups, "svoi_person");
-  if (svoi != nullptr && person != nullptr && !svoi->runs.front()->objects.empty()) {
-    const double a = MeanFinal(*svoi, Sufficient);
-    const double b = MeanFinal(*person, Sufficient);
-    out.push_back({"svoi_person sufficiently labels more objects than svoi (paper: 9 vs 8)",
-                   "svoi_person " + FormatFixed(b, 1) + ", svoi " + FormatFixed(a, 1), b > a});
-  }
-  if (const Group* vol = Find(groups, "volumetric"); vol != nullptr && svoi != nullptr) {
-    const int a = FirstReaching(*svoi, 85.0);
-    const int b = FirstReaching(*vol, 85.0);
-    auto text = [](int it) {
-      return it < 0 ? std::string("never") : "iteration " + std::to_string(it);
-    };
-    out.push_back({"svoi reaches 85 % coverage no later than volumetric",
-                   "svoi at " + text(a) + ", volumetric at " + text(b),
-                   a >= 0 && (b < 0 || a <= b)});
-  }
-  return out;
 }
 
 void CheckWorlds(const std::vector<RunData>& runs, bool force) {
@@ -231,13 +137,20 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
   WriteFileAtomic(ctx.run_dir / "table4.tex", Table4Latex(page.table));
   WriteFileAtomic(ctx.run_dir / "table4.csv", Table4Csv(page.table));
   WriteFileAtomic(ctx.run_dir / "label_stability.csv", LabelStabilityCsv(page.runs));
+  if (!page.findings.empty()) {
+    WriteFileAtomic(ctx.run_dir / "findings.csv", FindingsCsv(page.findings));
+    WriteFileAtomic(ctx.run_dir / "findings.md", FindingsMarkdown(page.findings));
+  } else {  // an earlier report's claims are not these runs'
+    fs::remove(ctx.run_dir / "findings.csv");
+    fs::remove(ctx.run_dir / "findings.md");
+  }
   WriteFileAtomic(ctx.run_dir / "index.html", RenderIndex(page));
   for (const auto& entry : fs::recursive_directory_iterator(figures.target())) {
     if (entry.is_regular_file()) ctx.run->AddArtifact(db::Role::kOut, entry.path());
   }
-  for (const char* f :
-       {"table4.md", "table4.tex", "table4.csv", "label_stability.csv", "index.html"}) {
-    ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / f);
+  for (const char* f : {"table4.md", "table4.tex", "table4.csv", "label_stability.csv",
+                        "findings.csv", "findings.md", "index.html"}) {
+    if (fs::exists(ctx.run_dir / f)) ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / f);
   }
   ctx.Log("report of " + std::to_string(runs.size()) + " runs (" + std::to_string(groups.size()) +
           " configurations) in " + (ctx.run_dir / "index.html").string());
