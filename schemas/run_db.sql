@@ -1,5 +1,5 @@
 -- semexp run.db schema.
--- semexp-run-db-version: 2
+-- semexp-run-db-version: 3
 --
 -- The version above is what semexp stores in PRAGMA user_version after applying this file to an
 -- empty database (the build checks it against kSchemaVersion). This file sets no pragmas itself,
@@ -133,8 +133,10 @@ CREATE TABLE iteration_metrics (
   label_accuracy      REAL,                 -- labelled voxels whose class matches ground truth,
                                             --   fraction; NULL without ground truth
   stage_run_id        INTEGER NOT NULL REFERENCES stage_runs (id) ON DELETE CASCADE,
-  coverage_box        REAL                  -- (free + occupied) / all voxels of the world's
+  coverage_box        REAL,                 -- (free + occupied) / all voxels of the world's
                                             --   coverage_box; NULL when it declares none
+  ece                 REAL                  -- expected calibration error of the voxels
+                                            --   label_accuracy counts; NULL without them
 ) STRICT;
 
 -- Per-class metrics after each iteration.
@@ -145,6 +147,26 @@ CREATE TABLE class_metrics (
   iou             REAL,                     -- IoU against ground truth; NULL without it
   stage_run_id    INTEGER NOT NULL REFERENCES stage_runs (id) ON DELETE CASCADE,
   PRIMARY KEY (iteration, class_id)
+) STRICT;
+
+-- Calibration of the final map's fused confidences (semexp-metrics): the voxels label_accuracy
+-- counts, by fused confidence in bins [bin / 10, (bin + 1) / 10) (1.0 in bin 9).
+CREATE TABLE calibration_bins (
+  bin            INTEGER PRIMARY KEY CHECK (bin BETWEEN 0 AND 9),
+  voxels         INTEGER NOT NULL,
+  confidence_sum REAL    NOT NULL,          -- sum of their fused confidences
+  correct        INTEGER NOT NULL,          -- of them, fused to one of their objects' classes
+  stage_run_id   INTEGER NOT NULL REFERENCES stage_runs (id) ON DELETE CASCADE
+) STRICT;
+
+-- "Sufficiently labelled" on the final map under other thresholds (semexp-metrics): the
+-- sensitivity of the Table 4 count without re-exploring.
+CREATE TABLE sufficiency_grid (
+  confidence_threshold  REAL    NOT NULL,
+  visits_threshold      INTEGER NOT NULL,
+  sufficiently_labelled INTEGER NOT NULL,   -- objects
+  stage_run_id          INTEGER NOT NULL REFERENCES stage_runs (id) ON DELETE CASCADE,
+  PRIMARY KEY (confidence_threshold, visits_threshold)
 ) STRICT;
 
 -- Per-object metrics after each iteration (the paper's Table 4 counts).

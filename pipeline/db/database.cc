@@ -22,6 +22,15 @@ static_assert(generated::kRunDbSqlVersion == kSchemaVersion,
 constexpr std::array<std::string_view, kSchemaVersion - 1> kMigrations{
     // 2: coverage of the world's coverage_box.
     "ALTER TABLE iteration_metrics ADD COLUMN coverage_box REAL;",
+    // 3: calibration of fused confidences, sufficiency under other thresholds.
+    "ALTER TABLE iteration_metrics ADD COLUMN ece REAL;"
+    "CREATE TABLE calibration_bins (bin INTEGER PRIMARY KEY CHECK (bin BETWEEN 0 AND 9),"
+    " voxels INTEGER NOT NULL, confidence_sum REAL NOT NULL, correct INTEGER NOT NULL,"
+    " stage_run_id INTEGER NOT NULL REFERENCES stage_runs (id) ON DELETE CASCADE) STRICT;"
+    "CREATE TABLE sufficiency_grid (confidence_threshold REAL NOT NULL,"
+    " visits_threshold INTEGER NOT NULL, sufficiently_labelled INTEGER NOT NULL,"
+    " stage_run_id INTEGER NOT NULL REFERENCES stage_runs (id) ON DELETE CASCADE,"
+    " PRIMARY KEY (confidence_threshold, visits_threshold)) STRICT;",
 };
 
 constexpr int kBusyTimeoutMs = 10000;

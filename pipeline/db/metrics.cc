@@ -17,6 +17,7 @@ IterationMetricsRow IterationFrom(const Statement& q) {
   r.unknown = q.Int64(7);
   if (!q.IsNull(8)) r.label_accuracy = q.Double(8);
   if (!q.IsNull(9)) r.coverage_box = q.Double(9);
+  if (!q.IsNull(10)) r.ece = q.Double(10);
   return r;
 }
 
@@ -46,7 +47,7 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
   Transaction tx(db);
   db.Exec(
       "DELETE FROM object_metrics; DELETE FROM class_metrics; DELETE FROM iteration_metrics;"
-      " DELETE FROM objects;");
+      " DELETE FROM objects; DELETE FROM calibration_bins; DELETE FROM sufficiency_grid;");
   auto object = db.Prepare(
       "INSERT INTO objects (id, name, class_id, class_name, surface_voxels, stage_run_id)"
       " VALUES (?,?,?,?,?,?)");
@@ -56,7 +57,7 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
   auto it = db.Prepare(
       "INSERT INTO iteration_metrics (iteration, coverage_bounds, coverage_observable, free,"
       " occupied_unlabelled, occupied_low_conf, occupied_high_conf, unknown, label_accuracy,"
-      " coverage_box, stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+      " coverage_box, ece, stage_run_id) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
   auto cl = db.Prepare(
       "INSERT INTO class_metrics (iteration, class_id, occupied_voxels, iou, stage_run_id)"
       " VALUES (?,?,?,?,?)");
@@ -71,7 +72,7 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
   for (const IterationMetricsRow& r : tables.iterations) {
     it.Run(r.iteration, r.coverage_bounds, r.coverage_observable, r.free, r.occupied_unlabelled,
            r.occupied_low_conf, r.occupied_high_conf, r.unknown, r.label_accuracy, r.coverage_box,
-           stage_run_id);
+           r.ece, stage_run_id);
     for (const ClassMetricsRow* c : classes[r.iteration]) {
       cl.Run(c->iteration, c->class_id, c->occupied_voxels, c->iou, stage_run_id);
     }
@@ -94,7 +95,38 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
              o->detected ? 1 : 0, o->sufficiently_labelled ? 1 : 0, stage_run_id);
     }
   }
+  auto bin = db.Prepare(
+      "INSERT INTO calibration_bins (bin, voxels, confidence_sum, correct, stage_run_id)"
+      " VALUES (?,?,?,?,?)");
+  for (const CalibrationBinRow& b : tables.calibration) {
+    bin.Run(b.bin, b.voxels, b.confidence_sum, b.correct, stage_run_id);
+  }
+  auto cell = db.Prepare(
+      "INSERT INTO sufficiency_grid (confidence_threshold, visits_threshold,"
+      " sufficiently_labelled, stage_run_id) VALUES (?,?,?,?)");
+  for (const SufficiencyRow& c : tables.sufficiency) {
+    cell.Run(c.confidence_threshold, c.visits_threshold, c.sufficiently_labelled, stage_run_id);
+  }
   tx.Commit();
+}
+
+std::vector<CalibrationBinRow> ReadCalibration(Database& db) {
+  auto q = db.Prepare(
+      "SELECT bin, voxels, confidence_sum, correct FROM calibration_bins ORDER BY bin");
+  std::vector<CalibrationBinRow> rows;
+  while (q.Step()) {
+    rows.push_back({static_cast<int>(q.Int64(0)), q.Int64(1), q.Double(2), q.Int64(3)});
+  }
+  return rows;
+}
+
+std::vector<SufficiencyRow> ReadSufficiency(Database& db) {
+  auto q = db.Prepare(
+      "SELECT confidence_threshold, visits_threshold, sufficiently_labelled FROM sufficiency_grid"
+      " ORDER BY confidence_threshold, visits_threshold");
+  std::vector<SufficiencyRow> rows;
+  while (q.Step()) rows.push_back({q.Double(0), static_cast<int>(q.Int64(1)), q.Int64(2)});
+  return rows;
 }
 
 MetricsTables ReadMetrics(Database& db) {
@@ -114,13 +146,15 @@ MetricsTables ReadMetrics(Database& db) {
       "SELECT iteration, object_id, surface_voxels, occupied_with_class, detected,"
       " sufficiently_labelled FROM object_metrics ORDER BY iteration, object_id");
   while (ob.Step()) t.object_rows.push_back(ObjectMetricsFrom(ob, 0));
+  t.calibration = ReadCalibration(db);
+  t.sufficiency = ReadSufficiency(db);
   return t;
 }
 
 std::vector<IterationMetricsRow> ReadIterationMetrics(Database& db) {
   auto q = db.Prepare(
       "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
-      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy, coverage_box"
+      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy, coverage_box, ece"
       " FROM iteration_metrics"
       " ORDER BY iteration");
   std::vector<IterationMetricsRow> rows;

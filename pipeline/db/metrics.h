@@ -34,6 +34,7 @@ struct IterationMetricsRow {
   int64_t unknown = 0;
   std::optional<double> label_accuracy;  // nullopt without ground truth
   std::optional<double> coverage_box;    // nullopt when the world declares no coverage_box
+  std::optional<double> ece;             // nullopt without labelled surface voxels
   bool operator==(const IterationMetricsRow&) const = default;
 };
 
@@ -57,24 +58,47 @@ struct ObjectMetricsRow {
   bool operator==(const ObjectMetricsRow&) const = default;
 };
 
-// The four tables of one metrics run.
+// One row of calibration_bins (the final map's).
+struct CalibrationBinRow {
+  int bin = 0;
+  int64_t voxels = 0;
+  double confidence_sum = 0;
+  int64_t correct = 0;
+  bool operator==(const CalibrationBinRow&) const = default;
+};
+
+// One row of sufficiency_grid (the final map's).
+struct SufficiencyRow {
+  double confidence_threshold = 0;
+  int visits_threshold = 0;
+  int64_t sufficiently_labelled = 0;
+  bool operator==(const SufficiencyRow&) const = default;
+};
+
+// The tables of one metrics run.
 struct MetricsTables {
   std::vector<ObjectRow> objects;
   std::vector<IterationMetricsRow> iterations;
   std::vector<ClassMetricsRow> classes;       // of iterations listed in `iterations`
   std::vector<ObjectMetricsRow> object_rows;  // of those iterations and of `objects`
+  std::vector<CalibrationBinRow> calibration;  // by bin
+  std::vector<SufficiencyRow> sufficiency;     // by confidence, then visits threshold
   bool operator==(const MetricsTables&) const = default;
 };
 
-// Replaces all four tables by `tables`, attributed to `stage_run_id`, in one transaction: a
+// Replaces all the tables by `tables`, attributed to `stage_run_id`, in one transaction: a
 // failure leaves the previous metrics as they were. Inserts the objects, then per iteration (in
 // the order given) its iteration_metrics row, its class_metrics rows and its object_metrics
 // rows (each in the order given).
 void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tables);
 
-// All four tables: objects by id, iterations ascending, class and object rows by iteration, then
-// class / object id.
+// All the tables: objects by id, iterations ascending, class and object rows by iteration, then
+// class / object id; calibration by bin, sufficiency by thresholds.
 MetricsTables ReadMetrics(Database& db);
+
+// The final map's calibration bins, by bin; its sufficiency grid by thresholds.
+std::vector<CalibrationBinRow> ReadCalibration(Database& db);
+std::vector<SufficiencyRow> ReadSufficiency(Database& db);
 
 // Every iteration_metrics row, ascending.
 std::vector<IterationMetricsRow> ReadIterationMetrics(Database& db);

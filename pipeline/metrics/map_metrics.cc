@@ -1,5 +1,7 @@
 #include "pipeline/metrics/map_metrics.h"
 
+#include <cmath>
+
 namespace semexp::metrics {
 namespace {
 
@@ -7,7 +9,33 @@ double Fraction(uint64_t num, uint64_t den) {
   return den == 0 ? 0.0 : static_cast<double>(num) / static_cast<double>(den);
 }
 
+int CalibrationBinOf(float confidence) {
+  const int b = static_cast<int>(static_cast<double>(confidence) * kCalibrationBins);
+  return b < 0 ? 0 : (b >= kCalibrationBins ? kCalibrationBins - 1 : b);
+}
+
+// The node of grid voxel `i`, or null where the map knows nothing.
+const map::SemanticOcTreeNode* NodeAt(const map::SemanticOcTree& tree, const VoxelGrid& grid,
+                                      uint64_t i) {
+  octomap::OcTreeKey key;
+  for (int a = 0; a < 3; ++a) {
+    key[static_cast<unsigned>(a)] = static_cast<octomap::key_type>(grid.Key(i, a));
+  }
+  return tree.search(key);
+}
+
 }  // namespace
+
+std::optional<double> ExpectedCalibrationError(const Calibration& bins) {
+  uint64_t voxels = 0;
+  double gap = 0;
+  for (const CalibrationBin& b : bins) {
+    voxels += b.voxels;
+    gap += std::abs(static_cast<double>(b.correct) - b.confidence_sum);
+  }
+  if (voxels == 0) return std::nullopt;
+  return gap / static_cast<double>(voxels);
+}
 
 MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
                    const world::World* world, const Thresholds& thresholds) {
@@ -38,11 +66,7 @@ MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
       }
     }
     const bool observable = gt.observable.empty() || gt.observable[i] != 0;
-    octomap::OcTreeKey key;
-    for (int a = 0; a < 3; ++a) {
-      key[static_cast<unsigned>(a)] = static_cast<octomap::key_type>(grid.Key(i, a));
-    }
-    const map::SemanticOcTreeNode* node = tree.search(key);
+    const map::SemanticOcTreeNode* node = NodeAt(tree, grid, i);
     if (node == nullptr) {
       ++m.counts.unknown;
       continue;
@@ -68,6 +92,10 @@ MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
     if (!surface.empty()) {
       ++surface_labelled;
       surface_correct += correct ? 1 : 0;
+      CalibrationBin& bin = m.calibration[static_cast<size_t>(CalibrationBinOf(node->confidence))];
+      ++bin.voxels;
+      bin.confidence_sum += static_cast<double>(node->confidence);
+      bin.correct += correct ? 1 : 0;
     }
     const bool confident = confident_conf || node->visits >= thresholds.visits;
     for (uint32_t o : surface) {
@@ -80,6 +108,7 @@ MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
   m.coverage_observable = Fraction(known_observable, observable_total);
   if (has_truth && surface_labelled > 0) {
     m.label_accuracy = Fraction(surface_correct, surface_labelled);
+    m.ece = ExpectedCalibrationError(m.calibration);
   }
   for (auto& [cls, cm] : m.classes) {
     const uint64_t uni = cm.occupied_voxels + cm.truth_voxels - cm.intersection;
@@ -90,6 +119,43 @@ MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
     om.sufficiently_labelled = om.detected && 2 * om.confident >= om.occupied_with_class;
   }
   return m;
+}
+
+std::vector<SufficiencyCell> SufficiencyGrid(const map::SemanticOcTree& tree, const GroundTruth& gt,
+                                             const world::World& world,
+                                             const std::vector<double>& confidences,
+                                             const std::vector<int>& visits,
+                                             int min_detected_voxels) {
+  // Per object, the (confidence, visits) of its surface voxels occupied with its class.
+  std::vector<std::vector<std::pair<float, int>>> with_class(world.objects.size());
+  for (uint64_t i = 0; i < gt.grid.size(); ++i) {
+    const std::vector<uint32_t> surface = gt.SurfaceObjects(i);
+    if (surface.empty()) continue;
+    const map::SemanticOcTreeNode* node = NodeAt(tree, gt.grid, i);
+    if (node == nullptr || !tree.isNodeOccupied(node) || node->label == 0) continue;
+    const int cls = static_cast<int>(node->label) - 1;
+    for (uint32_t o : surface) {
+      if (world.objects[o].class_id == cls) {
+        with_class[o].emplace_back(node->confidence, static_cast<int>(node->visits));
+      }
+    }
+  }
+  std::vector<SufficiencyCell> cells;
+  for (double c : confidences) {
+    for (int v : visits) {
+      SufficiencyCell cell{c, v, 0};
+      for (const auto& voxels : with_class) {
+        if (voxels.size() < static_cast<size_t>(min_detected_voxels)) continue;
+        uint64_t confident = 0;
+        for (const auto& [conf, n] : voxels) {
+          confident += conf >= static_cast<float>(c) || n >= v ? 1 : 0;
+        }
+        cell.sufficiently_labelled += 2 * confident >= voxels.size() ? 1 : 0;
+      }
+      cells.push_back(cell);
+    }
+  }
+  return cells;
 }
 
 }  // namespace semexp::metrics

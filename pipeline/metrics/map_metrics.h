@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -36,6 +37,22 @@ struct ClassMetrics {
   std::optional<double> iou;
 };
 
+// Calibration of fused confidences: the labelled occupied voxels on some object's surface (the
+// voxels label accuracy counts) by fused confidence, in bins [b / 10, (b + 1) / 10) (1 in the
+// last): how many, the sum of their confidences, how many carry one of those objects' classes.
+inline constexpr int kCalibrationBins = 10;
+struct CalibrationBin {
+  uint64_t voxels = 0;
+  double confidence_sum = 0;
+  uint64_t correct = 0;
+  bool operator==(const CalibrationBin&) const = default;
+};
+using Calibration = std::array<CalibrationBin, kCalibrationBins>;
+
+// The expected calibration error: sum over bins of |correct - confidence_sum| over all voxels
+// (= sum_b n_b / N |accuracy_b - mean confidence_b|); nullopt without any voxel.
+std::optional<double> ExpectedCalibrationError(const Calibration& bins);
+
 // Metrics of one map state over a grid (schemas/options.md).
 struct MapMetrics {
   VoxelCounts counts;              // grid voxels by state
@@ -43,6 +60,8 @@ struct MapMetrics {
   // Labelled occupied voxels on some object's surface whose class is one of those objects'
   // classes, over all labelled occupied voxels on some surface; nullopt without any.
   std::optional<double> label_accuracy;
+  Calibration calibration{};         // over the same voxels as label_accuracy
+  std::optional<double> ece;         // ExpectedCalibrationError(calibration)
   std::map<int, ClassMetrics> classes;  // by class id: map classes and ground-truth classes
   std::vector<ObjectMetrics> objects;   // per World::objects entry (empty without a world)
 };
@@ -51,5 +70,20 @@ struct MapMetrics {
 // grid's voxels are all observable and the object, accuracy and IoU parts stay empty.
 MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
                    const world::World* world, const Thresholds& thresholds);
+
+// "Sufficiently labelled" under other thresholds, on one map state: for each confidence and
+// visits threshold, how many objects are detected and have half of their class's voxels at or
+// above either (Thresholds' rule). Only the metric changes, not the map: no re-exploration.
+struct SufficiencyCell {
+  double confidence = 0;
+  int visits = 0;
+  uint64_t sufficiently_labelled = 0;
+  bool operator==(const SufficiencyCell&) const = default;
+};
+std::vector<SufficiencyCell> SufficiencyGrid(const map::SemanticOcTree& tree, const GroundTruth& gt,
+                                             const world::World& world,
+                                             const std::vector<double>& confidences,
+                                             const std::vector<int>& visits,
+                                             int min_detected_voxels);
 
 }  // namespace semexp::metrics

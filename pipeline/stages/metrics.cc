@@ -47,7 +47,7 @@ void WriteCsvs(const fs::path& dir, const std::vector<IterationResult>& results,
                const std::set<int>& classes, const world::World* world, const LabelSet& labels) {
   std::string it =
       "iteration,coverage_bounds,coverage_observable,free,occupied_unlabelled,"
-      "occupied_low_conf,occupied_high_conf,unknown,label_accuracy,coverage_box\n";
+      "occupied_low_conf,occupied_high_conf,unknown,label_accuracy,coverage_box,ece\n";
   std::string cl = "iteration,class_id,class_name,occupied_voxels,iou\n";
   std::string ob =
       "iteration,object_id,name,class_id,surface_voxels,occupied_with_class,detected,"
@@ -60,7 +60,7 @@ void WriteCsvs(const fs::path& dir, const std::vector<IterationResult>& results,
           std::to_string(m.counts.occupied_low_confidence) + "," +
           std::to_string(m.counts.occupied_high_confidence) + "," +
           std::to_string(m.counts.unknown) + "," + Num(m.label_accuracy) + "," +
-          Num(r.coverage_box) + "\n";
+          Num(r.coverage_box) + "," + Num(m.ece) + "\n";
     for (int c : classes) {
       const auto found = m.classes.find(c);
       const ClassMetrics cm = found == m.classes.end() ? ClassMetrics{} : found->second;
@@ -78,6 +78,28 @@ void WriteCsvs(const fs::path& dir, const std::vector<IterationResult>& results,
   WriteFileAtomic(dir / "iterations.csv", it);
   WriteFileAtomic(dir / "classes.csv", cl);
   WriteFileAtomic(dir / "objects.csv", ob);
+}
+
+// The final map's calibration.csv and sufficiency.csv (schemas/metrics.md).
+void WriteFinalCsvs(const fs::path& dir, const Calibration& calibration,
+                    const std::vector<SufficiencyCell>& grid) {
+  std::string cal = "bin,confidence_low,confidence_high,voxels,mean_confidence,accuracy\n";
+  for (size_t b = 0; b < calibration.size(); ++b) {
+    const CalibrationBin& bin = calibration[b];
+    const double n = static_cast<double>(bin.voxels);
+    cal += std::to_string(b) + "," + Num(static_cast<double>(b) / kCalibrationBins) + "," +
+           Num(static_cast<double>(b + 1) / kCalibrationBins) + "," + std::to_string(bin.voxels) +
+           "," + Num(bin.voxels > 0 ? std::optional(bin.confidence_sum / n) : std::nullopt) + "," +
+           Num(bin.voxels > 0 ? std::optional(static_cast<double>(bin.correct) / n) : std::nullopt) +
+           "\n";
+  }
+  std::string suf = "confidence_threshold,visits_threshold,sufficiently_labelled\n";
+  for (const SufficiencyCell& c : grid) {
+    suf += Num(c.confidence) + "," + std::to_string(c.visits) + "," +
+           std::to_string(c.sufficiently_labelled) + "\n";
+  }
+  WriteFileAtomic(dir / "calibration.csv", cal);
+  WriteFileAtomic(dir / "sufficiency.csv", suf);
 }
 
 // The measured iterations as run.db's metrics tables (written by db::ReplaceMetrics in one
@@ -101,7 +123,7 @@ db::MetricsTables MetricsRows(const std::vector<IterationResult>& results,
                             static_cast<int64_t>(m.counts.occupied_low_confidence),
                             static_cast<int64_t>(m.counts.occupied_high_confidence),
                             static_cast<int64_t>(m.counts.unknown), m.label_accuracy,
-                            r.coverage_box});
+                            r.coverage_box, m.ece});
     for (int c : classes) {
       const auto found = m.classes.find(c);
       const ClassMetrics cm = found == m.classes.end() ? ClassMetrics{} : found->second;
@@ -114,6 +136,14 @@ db::MetricsTables MetricsRows(const std::vector<IterationResult>& results,
                                static_cast<int64_t>(om.surface_voxels),
                                static_cast<int64_t>(om.occupied_with_class), om.detected,
                                om.sufficiently_labelled});
+    }
+  }
+  if (!results.empty() && world != nullptr) {
+    const Calibration& final_bins = results.back().metrics.calibration;
+    for (size_t b = 0; b < final_bins.size(); ++b) {
+      t.calibration.push_back({static_cast<int>(b), static_cast<int64_t>(final_bins[b].voxels),
+                               final_bins[b].confidence_sum,
+                               static_cast<int64_t>(final_bins[b].correct)});
     }
   }
   return t;
@@ -203,16 +233,30 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
   });
   progress.Done();
   states.RequireEnd();
+  // The thresholds of "sufficiently labelled" the sensitivity study covers (schemas/metrics.md).
+  std::vector<SufficiencyCell> grid;
+  if (world) {
+    grid = SufficiencyGrid(states.tree(), gt, *world, {0.5, 0.6, 0.7, 0.8, 0.9}, {1, 2, 3, 4, 5},
+                           options.thresholds.min_detected_voxels);
+  }
   ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "map" / "changes.log");
   ctx.run->AddArtifact(db::Role::kIn, flight_dir / "flight.yaml");
   if (world) ctx.run->AddArtifact(db::Role::kIn, world_path);
 
   StagingDir staging(ctx.run_dir / "metrics");
   WriteCsvs(staging.path(), results, classes, world.get(), labels);
-  db::ReplaceMetrics(*ctx.db, ctx.run->id(), MetricsRows(results, classes, world.get(), gt));
+  if (world) WriteFinalCsvs(staging.path(), results.back().metrics.calibration, grid);
+  db::MetricsTables tables = MetricsRows(results, classes, world.get(), gt);
+  for (const SufficiencyCell& c : grid) {
+    tables.sufficiency.push_back(
+        {c.confidence, c.visits, static_cast<int64_t>(c.sufficiently_labelled)});
+  }
+  db::ReplaceMetrics(*ctx.db, ctx.run->id(), tables);
   staging.Commit();
-  for (const char* name : {"iterations.csv", "classes.csv", "objects.csv"}) {
-    ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / "metrics" / name);
+  for (const char* name :
+       {"iterations.csv", "classes.csv", "objects.csv", "calibration.csv", "sufficiency.csv"}) {
+    const fs::path file = ctx.run_dir / "metrics" / name;
+    if (fs::exists(file)) ctx.run->AddArtifact(db::Role::kOut, file);
   }
   const IterationResult& last = results.back();
   uint64_t detected = 0;

@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <array>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -22,7 +23,8 @@ using testing_util::QueryText;
 const std::set<std::string> kTables = {"stage_runs",     "artifacts",         "frames",
                                        "iterations",     "candidates",        "candidate_scores",
                                        "objects",        "iteration_metrics", "class_metrics",
-                                       "object_metrics", "voxel_updates"};
+                                       "object_metrics", "voxel_updates",   "calibration_bins",
+                                       "sufficiency_grid"};
 
 std::set<std::string> Tables(Database& db) {
   std::set<std::string> names;
@@ -50,7 +52,7 @@ int64_t InsertRun(Database& db) {
 TEST_F(DbTest, FreshDatabaseHasSchemaWalAndForeignKeys) {
   Database db = Database::Open(dir_ / "run.db");
   EXPECT_EQ(QueryInt(db, "PRAGMA user_version"), kSchemaVersion);
-  EXPECT_EQ(kSchemaVersion, 2);
+  EXPECT_EQ(kSchemaVersion, 3);
   EXPECT_EQ(Tables(db), kTables);
   EXPECT_EQ(QueryText(db, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(QueryInt(db, "PRAGMA foreign_keys"), 1);
@@ -61,6 +63,33 @@ TEST_F(DbTest, FreshDatabaseHasSchemaWalAndForeignKeys) {
                      "name IN ('voxel_updates_by_key', 'voxel_updates_by_frame')"),
             2);
   EXPECT_EQ(db.path(), dir_ / "run.db");
+}
+
+// Every table's columns (name, type, not null, default, key), by table.
+std::map<std::string, std::string> Columns(Database& db) {
+  std::map<std::string, std::string> columns;
+  for (const std::string& table : Tables(db)) {
+    Statement q = db.Prepare("SELECT name, type, \"notnull\", coalesce(dflt_value, ''), pk"
+                             " FROM pragma_table_info('" + table + "')");
+    while (q.Step()) {
+      columns[table] += q.Text(0) + " " + q.Text(1) + " " + q.Text(2) + " " + q.Text(3) + " " +
+                        q.Text(4) + "; ";
+    }
+  }
+  return columns;
+}
+
+// A run.db of the previous version (its schema file as it was, tests/fixtures/run_db_v2.sql)
+// migrates to the columns a fresh database gets.
+TEST_F(DbTest, PreviousVersionMigratesToTheFreshSchema) {
+  const fs::path old_path = dir_ / "old.db";
+  RawExec(old_path, ReadFile(fs::path(SEMEXP_SOURCE_DIR) / "tests" / "fixtures" / "run_db_v2.sql") +
+                        "PRAGMA user_version = 2;");
+  Database migrated = Database::Open(old_path);
+  EXPECT_EQ(QueryInt(migrated, "PRAGMA user_version"), kSchemaVersion);
+  Database fresh = Database::Open(dir_ / "run.db");
+  EXPECT_EQ(Tables(migrated), kTables);
+  EXPECT_EQ(Columns(migrated), Columns(fresh));
 }
 
 TEST_F(DbTest, ReopeningIsANoOp) {

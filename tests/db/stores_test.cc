@@ -258,12 +258,15 @@ MetricsTables Tables(int iterations) {
   for (int i = 0; i < iterations; ++i) {
     t.iterations.push_back(
         {i, 0.1 * i, 0.2 * i, 10, 2, 3, 4, 5, i == 0 ? std::nullopt : std::optional<double>(0.5),
-         i == 1 ? std::optional<double>(0.25) : std::nullopt});
+         i == 1 ? std::optional<double>(0.25) : std::nullopt,
+         i == 0 ? std::nullopt : std::optional<double>(0.125 * i)});
     t.classes.push_back({i, 12, i, std::nullopt});
     t.classes.push_back({i, 19, 0, 0.25});
     t.object_rows.push_back({i, 1, 40, i, i > 0, false});
     t.object_rows.push_back({i, 2, 25, 3, true, true});
   }
+  t.calibration = {{0, 0, 0, 0}, {7, 20, 14.5, 15}, {9, 3, 2.9, 3}};
+  t.sufficiency = {{0.5, 1, 2}, {0.5, 3, 1}, {0.9, 1, 1}};
   return t;
 }
 

@@ -110,8 +110,8 @@ TEST(ReadRunMetrics, ReadsRowsClassesWithVoxelsAndTheThreshold) {
       "INSERT INTO stage_runs (id, stage, version, command_line, options_json, started_at,"
       " status, pid) VALUES (7, 'metrics', '0', 'semexp-metrics',"
       " '{\"confidence-threshold\":\"0.65\"}', '2024-01-01T00:00:00.000Z', 'ok', 1);"
-      "INSERT INTO iteration_metrics VALUES (0, 0.25, 0.5, 10, 0, 1, 2, 90, NULL, 7, NULL);"
-      "INSERT INTO iteration_metrics VALUES (1, 0.5, 0.75, 20, 1, 2, 3, 80, NULL, 7, NULL);"
+      "INSERT INTO iteration_metrics VALUES (0, 0.25, 0.5, 10, 0, 1, 2, 90, NULL, 7, NULL, NULL);"
+      "INSERT INTO iteration_metrics VALUES (1, 0.5, 0.75, 20, 1, 2, 3, 80, NULL, 7, NULL, NULL);"
       "INSERT INTO class_metrics VALUES (0, 0, 0, NULL, 7), (1, 0, 5, NULL, 7);"
       "INSERT INTO class_metrics VALUES (0, 3, 0, NULL, 7), (1, 3, 0, NULL, 7);"
       "INSERT INTO class_metrics VALUES (1, 4, 2, NULL, 7);");

@@ -85,14 +85,14 @@ TEST(Metrics, SmallExploredRun) {
   db::Database database = db::Database::Open(run / "run.db");
   auto q = database.Prepare(
       "SELECT iteration, coverage_bounds, coverage_observable, free, occupied_unlabelled,"
-      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy, coverage_box"
+      " occupied_low_conf, occupied_high_conf, unknown, label_accuracy, coverage_box, ece"
       " FROM iteration_metrics ORDER BY iteration");
   double last_bounds = 0;
   double last_observable = 0;
   int64_t total = -1;
   for (size_t i = 0; i < rows.size(); ++i) {
     ASSERT_TRUE(q.Step());
-    ASSERT_EQ(rows[i].size(), 10U);
+    ASSERT_EQ(rows[i].size(), 11U);
     EXPECT_EQ(rows[i][9], "");  // simple_room declares no coverage_box
     EXPECT_TRUE(q.IsNull(9));
     EXPECT_EQ(std::stoll(rows[i][0]), q.Int64(0));
@@ -102,6 +102,8 @@ TEST(Metrics, SmallExploredRun) {
     for (int c = 3; c < 8; ++c) EXPECT_EQ(std::stoll(rows[i][static_cast<size_t>(c)]), q.Int64(c));
     ASSERT_FALSE(q.IsNull(8));
     EXPECT_DOUBLE_EQ(std::stod(rows[i][8]), q.Double(8));
+    ASSERT_FALSE(q.IsNull(10));
+    EXPECT_DOUBLE_EQ(std::stod(rows[i][10]), q.Double(10));
     EXPECT_GE(q.Double(1), last_bounds);
     EXPECT_GE(q.Double(2), last_observable);
     EXPECT_GE(q.Double(2), q.Double(1));  // solid interiors, mostly unknown, are left out
@@ -120,6 +122,43 @@ TEST(Metrics, SmallExploredRun) {
             0);
   EXPECT_EQ(
       Count(run, "SELECT count(*) FROM object_metrics WHERE sufficiently_labelled > detected"), 0);
+
+  // Calibration of the final map: the bins hold the voxels label accuracy counts, so their
+  // accuracy is label_accuracy and the gaps give the recorded ECE.
+  {
+    const auto bins = CsvRows(run / "metrics" / "calibration.csv");
+    ASSERT_EQ(bins.size(), 10U);
+    double voxels = 0, correct = 0, gap = 0;
+    for (const auto& b : bins) {
+      const double n = std::stod(b[3]);
+      if (n == 0) continue;
+      const double mean_conf = std::stod(b[4]), accuracy = std::stod(b[5]);
+      EXPECT_GE(mean_conf, std::stod(b[1]));
+      EXPECT_LE(mean_conf, std::stod(b[2]));
+      voxels += n;
+      correct += accuracy * n;
+      gap += std::abs(accuracy - mean_conf) * n;
+    }
+    ASSERT_GT(voxels, 100);
+    EXPECT_NEAR(correct / voxels, std::stod(rows.back()[8]), 1e-9);
+    EXPECT_NEAR(gap / voxels, std::stod(rows.back()[10]), 1e-9);
+    EXPECT_EQ(Count(run, "SELECT sum(voxels) FROM calibration_bins"),
+              static_cast<int64_t>(voxels));
+    // The sufficiency grid at the default thresholds is the Table 4 count; lower thresholds
+    // label at least as many objects.
+    const auto grid = CsvRows(run / "metrics" / "sufficiency.csv");
+    ASSERT_EQ(grid.size(), 25U);
+    const int64_t table4 = Count(
+        run, "SELECT count(*) FROM object_metrics WHERE iteration = 6 AND sufficiently_labelled = 1");
+    EXPECT_EQ(Count(run,
+                    "SELECT sufficiently_labelled FROM sufficiency_grid"
+                    " WHERE confidence_threshold = 0.7 AND visits_threshold = 3"),
+              table4);
+    EXPECT_GE(Count(run,
+                    "SELECT min(sufficiently_labelled) FROM sufficiency_grid"
+                    " WHERE confidence_threshold = 0.5 AND visits_threshold = 1"),
+              Count(run, "SELECT max(sufficiently_labelled) FROM sufficiency_grid"));
+  }
 
   // classes.csv and objects.csv hold the same rows as the db.
   const auto class_rows = CsvRows(run / "metrics" / "classes.csv");
