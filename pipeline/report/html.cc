@@ -80,6 +80,27 @@ std::string TableSection(const IndexPage& page) {
   return h + "</p>\n";
 }
 
+// Label accuracy and the calibration of fused confidences per configuration (final maps).
+std::string CalibrationSection(const IndexPage& page) {
+  bool any = false;
+  for (const Table4Row& r : page.table) any = any || r.ece.n > 0;
+  if (!any) return "";
+  std::string h =
+      "<h2 id=\"calibration\">Label accuracy and calibration</h2>\n"
+      "<p>Of the final map's labelled occupied voxels on some object's surface: the share whose "
+      "class is the ground truth's, and the expected calibration error of their fused "
+      "confidences (ten bins; 0 = a confidence is exactly the chance that the label is right). "
+      "Also in <a href=\"table4.csv\">table4.csv</a>; the reliability diagram is below.</p>\n"
+      "<table id=\"calibration-table\">\n<tr><th>configuration</th><th>fusion</th><th>seeds</th>"
+      "<th>label accuracy (%)</th><th>ECE</th></tr>\n";
+  for (const Table4Row& r : page.table) {
+    if (r.ece.n == 0) continue;
+    h += "<tr>" + Td(r.label) + Td(r.fusion) + Td(std::to_string(r.seeds)) +
+         Td(FormatSummary(r.label_accuracy_percent, 1)) + Td(FormatSummary(r.ece, 3)) + "</tr>\n";
+  }
+  return h + "</table>\n";
+}
+
 std::string FindingsSection(const IndexPage& page) {
   if (page.findings.empty()) return "";
   std::string h =
@@ -267,7 +288,7 @@ std::string RenderIndex(const IndexPage& page) {
        std::to_string(page.runs.size()) + " runs in " + std::to_string(page.table.size()) +
        " configurations. Every figure links its PNG, SVG, PDF, data and gnuplot script.</p>\n"
        "<p class=\"status\" id=\"figure-status\">figures loading</p>\n";
-  h += TableSection(page) + FindingsSection(page) + FiguresSection(page) + StabilitySection(page) +
+  h += TableSection(page) + FindingsSection(page) + CalibrationSection(page) + FiguresSection(page) + StabilitySection(page) +
        RunsSection(page);
   return h + "</body>\n</html>\n";
 }

@@ -84,6 +84,8 @@ void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
   const LabelSet labels =
       LabelSet::LoadNamed(io::ReadFlight(io::RunLayout(run.dir).flight()).label_set);
   ReadFlips(db, labels, run);
+  run.calibration = db::ReadCalibration(db);
+  run.sufficiency = db::ReadSufficiency(db);
   const int first = run.iterations.front().iteration;
   for (const db::ClassMetricsRow& c : db::ReadClassMetrics(db)) {
     const int64_t i = static_cast<int64_t>(c.iteration) - first;

@@ -75,6 +75,9 @@ struct RunData {
   // Class name → occupied voxels per entry of `iterations` (0 where the class has no row).
   std::map<std::string, std::vector<int64_t>> class_voxels;
   std::vector<ObjectRow> objects;  // at the last iteration; empty without ground truth
+  // The final map's calibration bins and sufficiency grid (empty without ground truth).
+  std::vector<db::CalibrationBinRow> calibration;
+  std::vector<db::SufficiencyRow> sufficiency;
   std::vector<StageRow> stages;    // last ok run of each stage, in stage order
   std::vector<Fingerprint> fingerprints;
   std::vector<std::filesystem::path> map_figures;  // RUN/figures/map.png, snapshot_*.png

@@ -69,12 +69,24 @@ std::vector<Table4Row> BuildTable4(const std::vector<Group>& groups,
     row.seeds = static_cast<int>(g.runs.size());
     row.objects = static_cast<int>(g.runs.front()->objects.size());
     row.coverage_of = g.runs.front()->CoverageName();
-    std::vector<double> coverage, coverage_bounds, detected, sufficient;
+    row.fusion = g.runs.front()->fusion;
+    std::vector<double> coverage, coverage_bounds, detected, sufficient, accuracy, ece;
+    bool calibrated = true;
     for (const RunData* run : g.runs) {
-      coverage.push_back(100.0 * PaperCoverage(run->iterations.back()));
-      coverage_bounds.push_back(100.0 * run->iterations.back().coverage_bounds);
+      const IterationRow& last = run->iterations.back();
+      coverage.push_back(100.0 * PaperCoverage(last));
+      coverage_bounds.push_back(100.0 * last.coverage_bounds);
       detected.push_back(run->detected());
       sufficient.push_back(run->sufficiently_labelled());
+      calibrated = calibrated && last.label_accuracy && last.ece;
+      if (calibrated) {
+        accuracy.push_back(100.0 * *last.label_accuracy);
+        ece.push_back(*last.ece);
+      }
+    }
+    if (calibrated) {
+      row.label_accuracy_percent = Summarize(accuracy);
+      row.ece = Summarize(ece);
     }
     row.coverage_percent = Summarize(coverage);
     row.coverage_bounds_percent = Summarize(coverage_bounds);
@@ -186,15 +198,19 @@ std::string Table4Latex(const std::vector<Table4Row>& rows) {
 std::string Table4Csv(const std::vector<Table4Row>& rows) {
   std::string csv =
       "utility,coverage_percent,detected_objects,sufficiently_labelled,coverage_ci95,"
-      "detected_ci95,sufficiently_labelled_ci95,seeds,objects,coverage_of,coverage_bounds_percent\n";
+      "detected_ci95,sufficiently_labelled_ci95,seeds,objects,coverage_of,coverage_bounds_percent,"
+      "fusion,label_accuracy_percent,label_accuracy_ci95,ece,ece_ci95\n";
   auto ci = [](const Summary& s) { return s.n > 1 ? FormatFixed(s.half_width, 4) : std::string(); };
+  auto mean = [](const Summary& s) { return s.n > 0 ? FormatFixed(s.mean, 4) : std::string(); };
   for (const Table4Row& r : rows) {
     const std::string& name = r.slug;
     csv += name + "," + FormatFixed(r.coverage_percent.mean, 4) + "," +
            FormatFixed(r.detected.mean, 4) + "," + FormatFixed(r.sufficiently_labelled.mean, 4) +
            "," + ci(r.coverage_percent) + "," + ci(r.detected) + "," + ci(r.sufficiently_labelled) +
            "," + std::to_string(r.seeds) + "," + std::to_string(r.objects) + "," +
-           CsvField(r.coverage_of) + "," + FormatFixed(r.coverage_bounds_percent.mean, 4) + "\n";
+           CsvField(r.coverage_of) + "," + FormatFixed(r.coverage_bounds_percent.mean, 4) + "," +
+           CsvField(r.fusion) + "," + mean(r.label_accuracy_percent) + "," +
+           ci(r.label_accuracy_percent) + "," + mean(r.ece) + "," + ci(r.ece) + "\n";
   }
   return csv;
 }

@@ -32,6 +32,10 @@ struct Table4Row {
   Summary coverage_bounds_percent;  // final iteration's coverage of the bounds box, %
   Summary detected;          // objects detected at the final iteration
   Summary sufficiently_labelled;
+  // Of the final map's labelled surface voxels (n = 0 when a run has no ground truth).
+  Summary label_accuracy_percent;  // their class is the ground truth's, %
+  Summary ece;                     // expected calibration error of their fused confidences
+  std::string fusion;              // the first run's fuse --fusion
   std::optional<ReferenceRow> reference;
 };
 
@@ -46,7 +50,8 @@ std::string Table4Markdown(const std::vector<Table4Row>& rows);
 std::string Table4Latex(const std::vector<Table4Row>& rows);
 // Columns: utility, coverage_percent, detected_objects, sufficiently_labelled, then
 // coverage_ci95, detected_ci95, sufficiently_labelled_ci95 (95 % half-widths; empty for one
-// seed), seeds, objects, coverage_of (what coverage_percent is over), coverage_bounds_percent.
+// seed), seeds, objects, coverage_of (what coverage_percent is over), coverage_bounds_percent,
+// fusion, label_accuracy_percent, label_accuracy_ci95, ece, ece_ci95 (empty without ground truth).
 std::string Table4Csv(const std::vector<Table4Row>& rows);
 
 // The coverage column's heading: "coverage of NAME (%)" when every row's coverage is over the

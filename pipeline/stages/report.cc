@@ -11,6 +11,7 @@
 #include "pipeline/core/paths.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/io/run_layout.h"
+#include "pipeline/report/calibration_figures.h"
 #include "pipeline/report/claims.h"
 #include "pipeline/report/figures.h"
 #include "pipeline/report/html.h"
@@ -113,6 +114,9 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
 
   StagingDir figures(ctx.run_dir / "figures");
   page.figures = WriteComparisonFigures(figures.path(), groups, options.classes);
+  for (FigureRef& f : WriteCalibrationFigures(figures.path(), groups)) {
+    page.figures.push_back(std::move(f));
+  }
   fs::create_directories(figures.path() / "maps");
   for (const RunData* r : page.runs) {
     const auto map = std::find_if(r->map_figures.begin(), r->map_figures.end(),

@@ -101,6 +101,29 @@ TEST_F(Report, Table4EqualsTheRunsMetrics) {
     EXPECT_NE(tex.find(s), std::string::npos) << s << "\n" << tex;
   }
 
+  // The extended columns: label accuracy (%) and ECE, means of the runs' final values.
+  {
+    const auto table = testing::ReadCsv(out / "table4.csv", true);
+    const std::string ece = "SELECT ece FROM iteration_metrics ORDER BY iteration DESC LIMIT 1";
+    const std::string acc =
+        "SELECT label_accuracy FROM iteration_metrics ORDER BY iteration DESC LIMIT 1";
+    bool seen = false;
+    for (const auto& row : table) {
+      if (row[0] != "svoi") continue;
+      seen = true;
+      ASSERT_EQ(row.size(), 16U);
+      EXPECT_EQ(row[11], "max");
+      EXPECT_NEAR(std::stod(row[12]),
+                  50 * (QueryDouble(*dir_ / "svoi_1", acc) + QueryDouble(*dir_ / "svoi_2", acc)),
+                  1e-4);
+      EXPECT_NEAR(std::stod(row[14]),
+                  (QueryDouble(*dir_ / "svoi_1", ece) + QueryDouble(*dir_ / "svoi_2", ece)) / 2,
+                  1e-4);
+      EXPECT_FALSE(row[15].empty());  // two seeds: an interval
+    }
+    EXPECT_TRUE(seen);
+  }
+
   // Fig. 13's data: the mean coverage over the two seeds at each iteration.
   const std::string dat = ReadText(out / "figures" / "fig13_coverage.dat");
   std::istringstream in(dat);
@@ -151,7 +174,8 @@ TEST_F(Report, Table4EqualsTheRunsMetrics) {
             0);
   for (const char* f :
        {"table4.md", "table4.tex", "table4.csv", "label_stability.csv",
-        "figures/fig13_coverage.png", "figures/fig13_coverage.pdf", "figures/fig13_coverage.svg"}) {
+        "figures/fig13_coverage.png", "figures/fig13_coverage.pdf", "figures/fig13_coverage.svg",
+        "figures/fig_reliability.png", "figures/fig_sufficiency_visits.dat"}) {
     EXPECT_EQ(ReadText(out / f), ReadText(again / f)) << f;
   }
   // The page differs only where it names its own directory.
@@ -166,7 +190,9 @@ TEST_F(Report, IndexLoadsInHeadlessChromium) {
   for (size_t p = html.find("<img "); p != std::string::npos; p = html.find("<img ", p + 1)) {
     ++images;
   }
-  EXPECT_EQ(images, 3 + 5);  // three maps; coverage and four class plots
+  // Three maps; coverage and four class plots; the reliability diagram and the two sufficiency
+  // sensitivity plots.
+  EXPECT_EQ(images, 3 + 5 + 3);
 
   // The page's script counts images that decoded; Chromium runs it and dumps the DOM.
   TempDir profile;
