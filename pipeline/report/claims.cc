@@ -215,13 +215,9 @@ std::vector<Finding> CheckClaims(const std::vector<Group>& groups) {
 
 namespace {
 
-std::string Csv(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
+std::string Number(double v, int decimals) {
+  return std::isfinite(v) ? FormatFixed(v, decimals) : "";
 }
-
-std::string Number(double v, int decimals) { return std::isfinite(v) ? FormatFixed(v, decimals) : ""; }
 
 }  // namespace
 
@@ -234,10 +230,10 @@ std::string FindingsCsv(const std::vector<Finding>& findings) {
   std::string csv = "claim,verdict,seeds,holds,difference,ci_low,ci_high,unit,p,p_holm,ours\n";
   for (const Finding& f : findings) {
     const Summary& d = f.difference;
-    csv += Csv(f.claim) + "," + VerdictName(f.verdict) + "," + std::to_string(f.seeds.size()) +
+    csv += CsvField(f.claim) + "," + VerdictName(f.verdict) + "," + std::to_string(f.seeds.size()) +
            "," + std::to_string(f.holds) + "," + Number(d.mean, 3) + "," + Number(d.mean - d.half_width, 3) + "," +
            Number(d.mean + d.half_width, 3) + "," + f.unit + "," + Number(f.p, 4) + "," +
-           Number(f.p_holm, 4) + "," + Csv(f.ours) + "\n";
+           Number(f.p_holm, 4) + "," + CsvField(f.ours) + "\n";
   }
   return csv;
 }

@@ -10,14 +10,6 @@
 namespace semexp::report {
 namespace {
 
-// A CSV cell: quoted (RFC 4180) when it holds a comma, a quote or a line break.
-std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 // Counts are integers for one seed, means with a decimal for several.
 std::string Count(const Summary& s, const std::string& pm = "±") {
   return FormatSummary(s, s.n > 1 ? 1 : 0, pm);
@@ -45,6 +37,13 @@ std::string LatexSummary(const Summary& s, int decimals) {
 std::string Name(const Table4Row& r) { return r.label; }
 
 }  // namespace
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
 
 std::string FormatFixed(double v, int decimals) {
   std::array<char, 64> buf{};

@@ -58,6 +58,9 @@ std::string Table4Csv(const std::vector<Table4Row>& rows);
 // same box, else "coverage (%)".
 std::string CoverageHeading(const std::vector<Table4Row>& rows);
 
+// A CSV field as RFC 4180 has it: quoted (quotes doubled) when it holds a comma, quote or newline.
+std::string CsvField(const std::string& text);
+
 // `v` with `decimals` digits after the point ("%.*f").
 std::string FormatFixed(double v, int decimals);
 
