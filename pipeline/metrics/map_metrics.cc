@@ -24,6 +24,19 @@ const map::SemanticOcTreeNode* NodeAt(const map::SemanticOcTree& tree, const Vox
   return tree.search(key);
 }
 
+// Thresholds' rules, one place for Measure and SufficiencyGrid: a voxel is confident at or above
+// either threshold (compared in float, the node's precision: a stored 0.7F is >= 0.7); an object
+// is sufficiently labelled when detected and at least half of its class's voxels are confident.
+bool Confident(float confidence, int visits, double confidence_threshold, int visits_threshold) {
+  return confidence >= static_cast<float>(confidence_threshold) || visits >= visits_threshold;
+}
+bool Detected(uint64_t with_class, int min_detected_voxels) {
+  return with_class >= static_cast<uint64_t>(min_detected_voxels);
+}
+bool Sufficient(uint64_t with_class, uint64_t confident, int min_detected_voxels) {
+  return Detected(with_class, min_detected_voxels) && 2 * confident >= with_class;
+}
+
 }  // namespace
 
 std::optional<double> ExpectedCalibrationError(const Calibration& bins) {
@@ -97,7 +110,8 @@ MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
       bin.confidence_sum += static_cast<double>(node->confidence);
       bin.correct += correct ? 1 : 0;
     }
-    const bool confident = confident_conf || node->visits >= thresholds.visits;
+    const bool confident = Confident(node->confidence, static_cast<int>(node->visits),
+                                     thresholds.confidence, thresholds.visits);
     for (uint32_t o : surface) {
       if (world->objects[o].class_id != cls) continue;
       ++m.objects[o].occupied_with_class;
@@ -115,16 +129,17 @@ MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
     if (has_truth && uni > 0) cm.iou = Fraction(cm.intersection, uni);
   }
   for (ObjectMetrics& om : m.objects) {
-    om.detected = om.occupied_with_class >= static_cast<uint64_t>(thresholds.min_detected_voxels);
-    om.sufficiently_labelled = om.detected && 2 * om.confident >= om.occupied_with_class;
+    om.detected = Detected(om.occupied_with_class, thresholds.min_detected_voxels);
+    om.sufficiently_labelled =
+        Sufficient(om.occupied_with_class, om.confident, thresholds.min_detected_voxels);
   }
   return m;
 }
 
 std::vector<SufficiencyCell> SufficiencyGrid(const map::SemanticOcTree& tree, const GroundTruth& gt,
                                              const world::World& world,
-                                             const std::vector<double>& confidences,
-                                             const std::vector<int>& visits,
+                                             std::span<const double> confidences,
+                                             std::span<const int> visits,
                                              int min_detected_voxels) {
   // Per object, the (confidence, visits) of its surface voxels occupied with its class.
   std::vector<std::vector<std::pair<float, int>>> with_class(world.objects.size());
@@ -145,12 +160,9 @@ std::vector<SufficiencyCell> SufficiencyGrid(const map::SemanticOcTree& tree, co
     for (int v : visits) {
       SufficiencyCell cell{c, v, 0};
       for (const auto& voxels : with_class) {
-        if (voxels.size() < static_cast<size_t>(min_detected_voxels)) continue;
         uint64_t confident = 0;
-        for (const auto& [conf, n] : voxels) {
-          confident += conf >= static_cast<float>(c) || n >= v ? 1 : 0;
-        }
-        cell.sufficiently_labelled += 2 * confident >= voxels.size() ? 1 : 0;
+        for (const auto& [conf, n] : voxels) confident += Confident(conf, n, c, v) ? 1 : 0;
+        cell.sufficiently_labelled += Sufficient(voxels.size(), confident, min_detected_voxels);
       }
       cells.push_back(cell);
     }

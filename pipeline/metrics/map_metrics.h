@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "pipeline/map/semantic_octree.h"
@@ -82,8 +83,13 @@ struct SufficiencyCell {
 };
 std::vector<SufficiencyCell> SufficiencyGrid(const map::SemanticOcTree& tree, const GroundTruth& gt,
                                              const world::World& world,
-                                             const std::vector<double>& confidences,
-                                             const std::vector<int>& visits,
+                                             std::span<const double> confidences,
+                                             std::span<const int> visits,
                                              int min_detected_voxels);
+
+// The thresholds semexp-metrics' sufficiency grid covers (schemas/options.md), which the report
+// plots; Table 4's defaults (0.7, 3) are among them.
+inline constexpr std::array<double, 5> kSufficiencyConfidences = {0.5, 0.6, 0.7, 0.8, 0.9};
+inline constexpr std::array<int, 5> kSufficiencyVisits = {1, 2, 3, 4, 5};
 
 }  // namespace semexp::metrics

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "pipeline/metrics/map_metrics.h"
 #include "pipeline/plot/plot.h"
 #include "pipeline/report/stats.h"
 #include "pipeline/report/table4.h"
@@ -13,37 +14,22 @@
 namespace semexp::report {
 namespace {
 
-struct PooledBin {
-  int64_t voxels = 0;
-  double confidence_sum = 0;
-  int64_t correct = 0;
-};
-
 // Calibration bins summed over every run of each fusion mode.
-std::map<std::string, std::map<int, PooledBin>> PoolByFusion(const std::vector<Group>& groups) {
-  std::map<std::string, std::map<int, PooledBin>> pooled;
+std::map<std::string, metrics::Calibration> PoolByFusion(const std::vector<Group>& groups) {
+  std::map<std::string, metrics::Calibration> pooled;
   for (const Group& g : groups) {
     for (const RunData* r : g.runs) {
       for (const db::CalibrationBinRow& b : r->calibration) {
-        PooledBin& p = pooled[r->fusion.empty() ? "max" : r->fusion][b.bin];
-        p.voxels += b.voxels;
+        if (b.bin < 0 || b.bin >= metrics::kCalibrationBins) continue;
+        metrics::CalibrationBin& p =
+            pooled[r->fusion.empty() ? "max" : r->fusion][static_cast<size_t>(b.bin)];
+        p.voxels += static_cast<uint64_t>(b.voxels);
         p.confidence_sum += b.confidence_sum;
-        p.correct += b.correct;
+        p.correct += static_cast<uint64_t>(b.correct);
       }
     }
   }
   return pooled;
-}
-
-// The ECE of pooled bins (sum |correct - confidence| / voxels).
-double PooledEce(const std::map<int, PooledBin>& bins) {
-  double gap = 0;
-  int64_t voxels = 0;
-  for (const auto& [bin, p] : bins) {
-    gap += std::abs(static_cast<double>(p.correct) - p.confidence_sum);
-    voxels += p.voxels;
-  }
-  return voxels == 0 ? 0 : gap / static_cast<double>(voxels);
 }
 
 std::optional<FigureRef> ReliabilityDiagram(const std::filesystem::path& dir,
@@ -65,12 +51,13 @@ std::optional<FigureRef> ReliabilityDiagram(const std::filesystem::path& dir,
   for (const auto& [fusion, bins] : pooled) {
     plot::Series s;
     s.title = fusion + " fusion";
-    for (const auto& [bin, b] : bins) {
+    for (const metrics::CalibrationBin& b : bins) {
       if (b.voxels == 0) continue;
       s.x.push_back(b.confidence_sum / static_cast<double>(b.voxels));
       s.y.push_back(static_cast<double>(b.correct) / static_cast<double>(b.voxels));
     }
-    caption += " " + fusion + " " + FormatFixed(PooledEce(bins), 3) + ";";
+    const double ece = metrics::ExpectedCalibrationError(bins).value_or(0);
+    caption += " " + fusion + " " + FormatFixed(ece, 3) + ";";
     p.series.push_back(std::move(s));
   }
   plot::Series diagonal;
@@ -105,8 +92,8 @@ plot::Plot SufficiencyPlot(const std::vector<Group>& groups, bool over_confidenc
   p.ylabel = "sufficiently labelled objects";
   p.ymin = 0;
   p.key = over_confidence ? "bottom left" : "bottom right";
-  const std::vector<double> confidences = {0.5, 0.6, 0.7, 0.8, 0.9};
-  const std::vector<int> visits = {1, 2, 3, 4, 5};
+  const auto& confidences = metrics::kSufficiencyConfidences;
+  const auto& visits = metrics::kSufficiencyVisits;
   const size_t n = over_confidence ? confidences.size() : visits.size();
   for (const Group& g : groups) {
     plot::Series s;

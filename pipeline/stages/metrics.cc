@@ -80,7 +80,7 @@ void WriteCsvs(const fs::path& dir, const std::vector<IterationResult>& results,
   WriteFileAtomic(dir / "objects.csv", ob);
 }
 
-// The final map's calibration.csv and sufficiency.csv (schemas/metrics.md).
+// The final map's calibration.csv and sufficiency.csv (schemas/options.md, "semexp-metrics").
 void WriteFinalCsvs(const fs::path& dir, const Calibration& calibration,
                     const std::vector<SufficiencyCell>& grid) {
   std::string cal = "bin,confidence_low,confidence_high,voxels,mean_confidence,accuracy\n";
@@ -233,10 +233,10 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
   });
   progress.Done();
   states.RequireEnd();
-  // The thresholds of "sufficiently labelled" the sensitivity study covers (schemas/metrics.md).
+  // "Sufficiently labelled" under the thresholds the sensitivity study covers.
   std::vector<SufficiencyCell> grid;
   if (world) {
-    grid = SufficiencyGrid(states.tree(), gt, *world, {0.5, 0.6, 0.7, 0.8, 0.9}, {1, 2, 3, 4, 5},
+    grid = SufficiencyGrid(states.tree(), gt, *world, kSufficiencyConfidences, kSufficiencyVisits,
                            options.thresholds.min_detected_voxels);
   }
   ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "map" / "changes.log");
