@@ -24,6 +24,11 @@ std::map<int64_t, std::string> FuseModes(db::Database& database) {
       if (options.is_object() && options.contains("fusion") && options["fusion"].is_string()) {
         mode = options["fusion"].get<std::string>();
       }
+      // explore --map-fusion max|bayes published a map of that fusion, not the loop's.
+      if (options.is_object() && options.contains("map-fusion") &&
+          options["map-fusion"].is_string() && options["map-fusion"] != "loop") {
+        mode = options["map-fusion"].get<std::string>();
+      }
       modes[run.id] = mode;
     }
   }

@@ -135,10 +135,34 @@ struct SceneRenderer {
   render::Renderer renderer;
 };
 
-std::unique_ptr<FusedMapPublisher> PublisherOf(const ExploreOptions& options,
-                                               map::SemanticOcTree& tree, app::StageContext& ctx) {
+// With --map-fusion other than the loop's, the published map is a map of its own, fused from the
+// same frames with that fusion.
+struct PublishedMap {
+  PublishedMap(const ExploreOptions& options, map::SemanticOcTree& loop_tree,
+               map::Integrator& loop_integrator, app::StageContext& ctx) {
+    map::SemanticOcTree* target = &loop_tree;
+    integrator = &loop_integrator;
+    if (options.PublishesOtherFusion()) {
+      own_tree = std::make_unique<map::SemanticOcTree>(options.integrator.resolution);
+      own_integrator =
+          std::make_unique<map::Integrator>(*own_tree, options.PublishedIntegrator());
+      target = own_tree.get();
+      integrator = own_integrator.get();
+    }
+    publisher = std::make_unique<FusedMapPublisher>(*target, options.PublishedIntegrator(),
+                                                    options.published, ctx);
+  }
+  std::unique_ptr<map::SemanticOcTree> own_tree;
+  std::unique_ptr<map::Integrator> own_integrator;
+  map::Integrator* integrator = nullptr;  // the one that fuses into the published map
+  std::unique_ptr<FusedMapPublisher> publisher;
+};
+
+std::unique_ptr<PublishedMap> PublisherOf(const ExploreOptions& options,
+                                          map::SemanticOcTree& tree, map::Integrator& integrator,
+                                          app::StageContext& ctx) {
   if (!options.publish_map) return nullptr;
-  return std::make_unique<FusedMapPublisher>(tree, options.integrator, options.published, ctx);
+  return std::make_unique<PublishedMap>(options, tree, integrator, ctx);
 }
 
 // One explore run: the set-up, the views captured, the planning loop and its outputs.
@@ -160,7 +184,7 @@ class Exploration {
         visibility_(tree_, world_.bounds, options_.view, EvaluatorFromName(options_.evaluator), {},
                     options_.threads),
         staging_(ctx_.run_dir / "flight"),
-        published_(PublisherOf(options_, tree_, ctx_)),
+        published_(PublisherOf(options_, tree_, integrator_, ctx_)),
         writer_(staging_.path(), MakeHeader(camera_, world_)),
         current_{world_.start_position, world_.start_yaw} {}
 
@@ -194,10 +218,11 @@ class Exploration {
         segmentation::FrameSeed(options_.segment_seed, frame.timestamp));
     const cloud::AnnotatedCloud cloud =
         cloud::Backproject(camera_, T_W_C, sensed.depth, &seg, annotate_);
-    if (published_) {
-      visibility_.Update(
-          published_->Fuse(integrator_, cloud, static_cast<uint32_t>(frame_index_ - 1), frame));
+    const auto index = static_cast<uint32_t>(frame_index_ - 1);
+    if (published_ && !published_->own_tree) {
+      visibility_.Update(published_->publisher->Fuse(integrator_, cloud, index, frame));
     } else {
+      if (published_) published_->publisher->Fuse(*published_->integrator, cloud, index, frame);
       changes_.clear();
       integrator_.Integrate(cloud, nullptr, &changes_);
       visibility_.Update(changes_);
@@ -294,7 +319,7 @@ class Exploration {
     staging_.Commit();
     staged_map.Commit();
     // The published map/ replaces the old one whole, explore_final.ot included.
-    if (published_) published_->Commit(labels_, final_map);
+    if (published_) published_->publisher->Commit(labels_, final_map);
     WriteFileAtomic(ctx_.run_dir / "world.json", world_text_);
 
     ctx_.run->AddOutputsUnder(ctx_.run_dir / "flight");
@@ -321,7 +346,7 @@ class Exploration {
   Visibility visibility_;
   std::vector<map::NodeChange> changes_;
   StagingDir staging_;
-  std::unique_ptr<FusedMapPublisher> published_;  // with --publish-map
+  std::unique_ptr<PublishedMap> published_;  // with --publish-map
   io::FlightWriter writer_;
 
   // The loop's state.

@@ -46,6 +46,9 @@ void ExploreOptions::Check() {
   if (!(yaw_rate > 0)) throw UsageError("--yaw-rate", "expected > 0 (rad/s)");
   if (threads < 1 || threads > 64) throw UsageError("--threads", "expected 1 to 64");
   if (published.snapshot_every < 1) throw UsageError("--snapshot-every", "expected >= 1");
+  if (map_fusion != MapFusion::kLoop && !publish_map) {
+    throw UsageError("--map-fusion", "needs --publish-map true");
+  }
   integrator.threads = threads;
   map::ApplyCompat(compat, integrator);
   if (compat == map::Compat::kSeedCode) {  // the authors' utilities and planner too
@@ -177,6 +180,18 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
                  "With --publish-map: snapshot every N iterations (and after the last)");
   cli.add_option("--history", o.published.history,
                  "With --publish-map: record voxel updates in run.db (true|false)");
+  app::AddChoice(cli, "--map-fusion", o.map_fusion,
+                 {{"loop", MapFusion::kLoop}, {"max", MapFusion::kMax}, {"bayes", MapFusion::kBayes}},
+                 "With --publish-map: the published map's fusion, loop | max | bayes (another "
+                 "than the loop's fuses the same frames into a second map; the flight is the "
+                 "loop's)");
+}
+
+map::IntegratorOptions ExploreOptions::PublishedIntegrator() const {
+  map::IntegratorOptions options = integrator;
+  if (map_fusion == MapFusion::kMax) options.fusion = map::Fusion::kMax;
+  if (map_fusion == MapFusion::kBayes) options.fusion = map::Fusion::kBayes;
+  return options;
 }
 
 ExploreOptions RecordedExploreOptions(db::Database& database,

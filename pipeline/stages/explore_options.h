@@ -25,6 +25,9 @@ class App;
 
 namespace semexp::stages {
 
+// The fusion of the map semexp-explore --publish-map publishes.
+enum class MapFusion { kLoop, kMax, kBayes };
+
 // Options of semexp-explore (defaults = the paper's experiment; schemas/options.md).
 struct ExploreOptions {
   std::string world;                   // world JSON
@@ -67,6 +70,15 @@ struct ExploreOptions {
   // segment, annotate and fuse with the loop's options would make, without that second pass.
   bool publish_map = false;
   FusedMapOptions published;  // with publish_map: snapshots and voxel history (= semexp-fuse's)
+  // With publish_map: the published map's semantic fusion. kLoop publishes the loop's map; max or
+  // bayes other than the loop's fuses the same frames a second time, into a map of its own, so
+  // one flight (planned on the loop's map) yields a map of the other fusion.
+  MapFusion map_fusion = MapFusion::kLoop;
+
+  // The published map's integrator options: the loop's, with map_fusion's fusion.
+  map::IntegratorOptions PublishedIntegrator() const;
+  // True when the published map is not the loop's (map_fusion names the other fusion).
+  bool PublishesOtherFusion() const { return PublishedIntegrator().fusion != integrator.fusion; }
 
   void Check();  // applies compat and threads to the sub-options; throws UsageError
 };

@@ -17,7 +17,8 @@ std::optional<MapRecord> RecordedMap(db::Database& database, const std::filesyst
     const ExploreOptions options = RecordedExploreOptions(database, run_dir);
     // An explore after the last fuse that did not publish its map leaves that fuse's map/ in place.
     if (options.publish_map) {
-      found = MapRecord{"explore", explore->stage_run_id, options.integrator, options.published};
+      found = MapRecord{"explore", explore->stage_run_id, options.PublishedIntegrator(),
+                        options.published};
     }
   }
   return found;

@@ -273,6 +273,55 @@ TEST(Explore, PublishedMapIsTheOfflineChains) {
   EXPECT_NE(stale.err.find("never fused"), std::string::npos) << stale.err;
 }
 
+// --map-fusion bayes under a max loop: the flight and the loop's map are the max run's (planned
+// on the loop's map, even by a semantic utility), the published map is what fuse --fusion bayes
+// makes of that flight, and verify refuses a map that is not the loop's.
+TEST(Explore, MapFusionPublishesTheSameFlightFusedOtherwise) {
+  TempDir dir;
+  const fs::path max_run = dir / "max";
+  const fs::path bayes_run = dir / "bayes";
+  const fs::path chain = dir / "chain";
+  const std::string flags = " --utility svoi --sense-in-flight true --sense-rate 2 --publish-map true";
+  ASSERT_EQ(RunStage("semexp-explore", SmallArgs(max_run) + flags).exit_code, 0);
+  const CommandResult bayes =
+      RunStage("semexp-explore", SmallArgs(bayes_run) + flags + " --map-fusion bayes");
+  ASSERT_EQ(bayes.exit_code, 0) << bayes.err;
+  EXPECT_EQ(PlannerLog(max_run), PlannerLog(bayes_run));
+  EXPECT_EQ(FileHashes(max_run / "flight"), FileHashes(bayes_run / "flight"));
+  EXPECT_EQ(ReadText(max_run / "map" / "explore_final.ot"),
+            ReadText(bayes_run / "map" / "explore_final.ot"));
+  EXPECT_NE(ReadText(max_run / "map" / "map.ot"), ReadText(bayes_run / "map" / "map.ot"));
+
+  fs::copy(bayes_run, chain, fs::copy_options::recursive);
+  fs::remove_all(chain / "map");
+  fs::create_directories(chain / "map");
+  fs::copy_file(bayes_run / "map" / "explore_final.ot", chain / "map" / "explore_final.ot");
+  const std::string in_chain = "--quiet --run " + chain.string();
+  for (const char* stage : {"semexp-segment", "semexp-annotate"}) {
+    ASSERT_EQ(RunStage(stage, in_chain).exit_code, 0) << stage;
+  }
+  ASSERT_EQ(RunStage("semexp-fuse", in_chain + " --fusion bayes").exit_code, 0);
+  EXPECT_EQ(FileHashes(bayes_run / "map"), FileHashes(chain / "map"));
+  EXPECT_EQ(VoxelHistory(bayes_run), VoxelHistory(chain));
+
+  const std::string in_bayes = "--quiet --run " + bayes_run.string();
+  const CommandResult verify = RunStage("semexp-replay", in_bayes + " --mode verify");
+  EXPECT_EQ(verify.exit_code, 1);
+  EXPECT_NE(verify.err.find("changes.log: header: fused with other map options"),
+            std::string::npos)
+      << verify.err;
+  EXPECT_EQ(RunStage("semexp-metrics", in_bayes).exit_code, 0);
+  const CommandResult flips = RunStage("semexp-audit", "--run " + bayes_run.string() + " flips");
+  ASSERT_EQ(flips.exit_code, 0) << flips.err;
+  EXPECT_NE(flips.out.find(" bayes\n"), std::string::npos) << flips.out;
+
+  const CommandResult alone = RunStage(
+      "semexp-explore", SmallArgs(dir / "refused") + " --map-fusion bayes");
+  EXPECT_EQ(alone.exit_code, 2);
+  EXPECT_NE(alone.err.find("--map-fusion: needs --publish-map true"), std::string::npos)
+      << alone.err;
+}
+
 // The take-off turn at several heights: level j at (0.2 j, -0.2 j) from the start, from 0.05 m
 // up to the start's height in equal steps; planning starts at the last level, and replay knows.
 TEST(Explore, TakeOffTurnAtFourHeights) {
