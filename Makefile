@@ -79,11 +79,13 @@ SEEDS ?=
 RUNS  ?= runs
 EXPERIMENTS := $(BUILD)/experiments
 
-# $(call experiment,NAME,FILES): generate $(EXPERIMENTS)/NAME.mk from FILES and make it.
+# $(call experiment,NAME,FILES[,SEEDS]): generate $(EXPERIMENTS)/NAME.mk from FILES (seeds: SEEDS,
+# else the third argument, else the files' own) and make it.
 define experiment
 	@mkdir -p $(EXPERIMENTS)
 	$(BIN)/semexp-experiment make $(2) --bin $(BIN) --runs-root $(RUNS) \
-	  --report reports/$(1) $(if $(SEEDS),--seeds $(SEEDS)) --out $(EXPERIMENTS)/$(1).mk
+	  --report reports/$(1) $(if $(or $(SEEDS),$(3)),--seeds $(or $(SEEDS),$(3))) \
+	  --out $(EXPERIMENTS)/$(1).mk
 	@start=$$(date +%s); \
 	case "$$MAKEFLAGS" in *jobserver*) jobs= ;; *) jobs=-j$(JOBS) ;; esac; \
 	$(MAKE) --no-print-directory $$jobs -f $(EXPERIMENTS)/$(1).mk all && \
@@ -96,6 +98,17 @@ paper: build
 # The authors'-code variants (seed-code notes) beside the paper's runs, in one report.
 compat: build
 	$(call experiment,compat,pipeline/experiments/paper.yaml pipeline/experiments/compat.yaml)
+
+# Studies beyond the paper (docs/studies.md), each its own report, with the seeds of its file
+# unless SEEDS says otherwise: max against Bayes fusion on the paper's flights (paper.yaml's runs
+# and their Bayes maps, six seeds), SVOI's alpha and the map resolution (three seeds), one-factor
+# ablations of pure entropy (six seeds). `make studies` runs all four.
+.PHONY: studies fusion sensitivity_alpha sensitivity_resolution ablation_entropy
+studies: fusion sensitivity_alpha sensitivity_resolution ablation_entropy
+fusion: build
+	$(call experiment,fusion,pipeline/experiments/paper.yaml pipeline/experiments/fusion.yaml,6)
+sensitivity_alpha sensitivity_resolution ablation_entropy: build
+	$(call experiment,$@,pipeline/experiments/$@.yaml)
 
 DEMO_RUN ?= runs/demo
 demo: build

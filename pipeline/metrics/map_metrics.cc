@@ -30,14 +30,15 @@ const map::SemanticOcTreeNode* NodeAt(const map::SemanticOcTree& tree, const Vox
 bool Confident(float confidence, int visits, double confidence_threshold, int visits_threshold) {
   return confidence >= static_cast<float>(confidence_threshold) || visits >= visits_threshold;
 }
-bool Detected(uint64_t with_class, int min_detected_voxels) {
-  return with_class >= static_cast<uint64_t>(min_detected_voxels);
-}
 bool Sufficient(uint64_t with_class, uint64_t confident, int min_detected_voxels) {
   return Detected(with_class, min_detected_voxels) && 2 * confident >= with_class;
 }
 
 }  // namespace
+
+bool Detected(uint64_t with_class, int min_detected_voxels) {
+  return with_class >= static_cast<uint64_t>(min_detected_voxels);
+}
 
 std::optional<double> ExpectedCalibrationError(const Calibration& bins) {
   uint64_t voxels = 0;

@@ -20,6 +20,10 @@ struct Thresholds {
   int min_detected_voxels = 3;  // an object is detected with this many voxels of its class
 };
 
+// The detection rule: an object with `with_class` occupied surface voxels of its class is
+// detected at `min_detected_voxels` (the report re-applies it at other thresholds).
+bool Detected(uint64_t with_class, int min_detected_voxels);
+
 // One object's counts in one map state.
 struct ObjectMetrics {
   uint64_t surface_voxels = 0;         // its surface voxels (GroundTruth)

@@ -101,6 +101,58 @@ std::string CalibrationSection(const IndexPage& page) {
   return h + "</table>\n";
 }
 
+// Each variant against its baseline, paired by seed.
+std::string VariantsSection(const IndexPage& page) {
+  if (page.variants.empty()) return "";
+  std::string h =
+      "<h2 id=\"variants\">Variants against their baselines</h2>\n"
+      "<p>A configuration whose runs recorded the options of an earlier one but for one to three "
+      "(the utility aside): each metric as the variant's mean ± 95 % interval over seeds, then "
+      "Δ, its difference from the baseline paired by seed, with its interval and the two-sided "
+      "sign-flip test (p, not corrected). Also as <a href=\"variants.md\">Markdown</a> and "
+      "<a href=\"variants.csv\">CSV</a>.</p>\n<table id=\"variants-table\">\n<tr><th>variant</th>"
+      "<th>baseline</th><th>changed (baseline's)</th><th>seeds</th><th>coverage (%)</th>"
+      "<th>detected</th><th>sufficiently labelled</th><th>label accuracy (%)</th><th>ECE</th>"
+      "<th>flips per voxel</th></tr>\n";
+  for (const Variant& v : page.variants) {
+    h += "<tr>" + Td(v.label) + Td(v.baseline) + Td(ChangesText(v)) +
+         Td(std::to_string(v.paired_seeds));
+    for (const VariantMetric& m : v.metrics) {
+      if (m.variant.n == 0) {
+        h += "<td>–</td>";
+        continue;
+      }
+      h += "<td>" + HtmlEscape(FormatSummary(m.variant, MetricDecimals(m.name)));
+      if (m.difference.n > 0) h += "<br>Δ " + HtmlEscape(DifferenceText(m));
+      h += "</td>";
+    }
+    h += "</tr>\n";
+  }
+  return h + "</table>\n";
+}
+
+// Detected objects at other detection thresholds (the final maps, nothing re-explored).
+std::string DetectionSection(const IndexPage& page) {
+  if (page.detection.empty()) return "";
+  constexpr std::array<int, 5> kShown = {1, 2, 3, 5, 10};
+  std::string h =
+      "<h2 id=\"detection\">Detection threshold</h2>\n<p>Objects detected on the final maps "
+      "when an object needs at least N occupied voxels of its class (Table 4: 3); mean ± 95 % "
+      "interval over seeds. Every threshold 1 to 10 in <a href=\"detection.csv\">detection.csv"
+      "</a>.</p>\n<table id=\"detection-table\">\n<tr><th>configuration</th>";
+  for (int t : kShown) h += "<th>" + std::to_string(t) + (t == 1 ? " voxel" : " voxels") + "</th>";
+  h += "</tr>\n";
+  for (const DetectionRow& row : page.detection) {
+    h += "<tr>" + Td(row.label);
+    for (int t : kShown) {
+      const Summary& s = row.detected[static_cast<size_t>(t - 1)];
+      h += Td(FormatSummary(s, s.n > 1 ? 1 : 0));
+    }
+    h += "</tr>\n";
+  }
+  return h + "</table>\n";
+}
+
 std::string FindingsSection(const IndexPage& page) {
   if (page.findings.empty()) return "";
   std::string h =
@@ -288,8 +340,9 @@ std::string RenderIndex(const IndexPage& page) {
        std::to_string(page.runs.size()) + " runs in " + std::to_string(page.table.size()) +
        " configurations. Every figure links its PNG, SVG, PDF, data and gnuplot script.</p>\n"
        "<p class=\"status\" id=\"figure-status\">figures loading</p>\n";
-  h += TableSection(page) + FindingsSection(page) + CalibrationSection(page) + FiguresSection(page) + StabilitySection(page) +
-       RunsSection(page);
+  h += TableSection(page) + FindingsSection(page) + VariantsSection(page) +
+       CalibrationSection(page) + DetectionSection(page) + FiguresSection(page) +
+       StabilitySection(page) + RunsSection(page);
   return h + "</body>\n</html>\n";
 }
 

@@ -10,7 +10,9 @@
 #include "pipeline/report/claims.h"
 #include "pipeline/report/figures.h"
 #include "pipeline/report/run_data.h"
+#include "pipeline/report/sweep_figures.h"
 #include "pipeline/report/table4.h"
+#include "pipeline/report/variants.h"
 
 namespace semexp::report {
 
@@ -25,6 +27,8 @@ struct IndexPage {
   std::string reference;  // where the reference values come from ("" = none)
   std::vector<Table4Row> table;
   std::vector<Finding> findings;
+  std::vector<Variant> variants;         // configurations against their baselines
+  std::vector<DetectionRow> detection;   // detected objects at other detection thresholds
   std::vector<FigureRef> figures;  // in figures/
   std::vector<MapFigure> maps;     // Fig. 12
   std::vector<const RunData*> runs;

@@ -119,8 +119,8 @@ YAML::Node LoadYaml(const std::string& f) {
 
 // The top-level keys, the format and the fields naming the experiment.
 void ReadHeader(const YAML::Node& root, const std::string& f, Experiment& ex) {
-  static const std::set<std::string> kKeys = {"format", "name",   "world",
-                                              "seeds",  "stages", "configurations"};
+  static const std::set<std::string> kKeys = {"format", "name",           "world", "seeds",
+                                              "stages", "configurations", "report"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     Require(kKeys.count(key) != 0, f, key, "unknown key");
@@ -291,6 +291,9 @@ Experiment LoadExperiment(const fs::path& file, const ExperimentOptions& options
   ex.seeds = ReadSeeds(root, f, options);
   const StageList common = ReadStages(root, f);
   ReadConfigurations(root, f, common, options, ex);
+  for (const auto& [option, values] : ReadStageOptions(root["report"], f, "report")) {
+    Append(ex.report_args, option, values);
+  }
   return ex;
 }
 
@@ -306,6 +309,9 @@ StageCommand ReportCommand(const std::vector<Experiment>& experiments, const fs:
   StageCommand cmd;
   cmd.stage = "report";
   cmd.args = {"--out", report.string(), "--progress", "never"};
+  for (const Experiment& ex : experiments) {
+    cmd.args.insert(cmd.args.end(), ex.report_args.begin(), ex.report_args.end());
+  }
   for (const Experiment& ex : experiments) {
     for (const ExperimentRun& run : ex.runs) cmd.args.push_back(run.dir.string());
   }

@@ -30,6 +30,7 @@ struct Experiment {
   std::filesystem::path world;  // the world file (relative paths resolve from the working dir)
   std::vector<int> seeds;
   std::vector<ExperimentRun> runs;  // configurations × seeds, in file order
+  std::vector<std::string> report_args;  // the file's `report` options, as semexp-report flags
 };
 
 // How runs are laid out and which seeds run (overrides of the file's own list).

@@ -55,6 +55,16 @@ void CheckWorlds(const std::vector<RunData>& runs, bool force) {
   }
 }
 
+// Writes `text` to `file`, or removes `file` when there is nothing to say (an earlier report's
+// table is not these runs').
+void WriteOrRemove(const fs::path& file, const std::string& text) {
+  if (text.empty()) {
+    fs::remove(file);
+  } else {
+    WriteFileAtomic(file, text);
+  }
+}
+
 std::string MapFileName(const RunData& r) {
   return r.Slug() + "_seed" + std::to_string(r.seed) + ".png";
 }
@@ -64,6 +74,14 @@ std::string MapFileName(const RunData& r) {
 void ReportOptions::Check() const {
   if (runs.empty()) throw UsageError("RUN", "expected at least one run directory");
   if (title.find('\n') != std::string::npos) throw UsageError("--title", "expected one line");
+  if (!sweep.empty()) {
+    const size_t dot = sweep.find('.');
+    const std::string stage = sweep.substr(0, dot);
+    if (dot == std::string::npos || dot + 1 == sweep.size() ||
+        (stage != "explore" && stage != "metrics")) {
+      throw UsageError("--sweep", "expected explore.OPTION or metrics.OPTION, got '" + sweep + "'");
+    }
+  }
 }
 
 void RunReport(const ReportOptions& options, app::StageContext& ctx) {
@@ -110,12 +128,22 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
   page.reference = reference_note;
   page.table = BuildTable4(groups, reference);
   if (paper_world) page.findings = CheckClaims(groups);
+  page.variants = FindVariants(groups, options.baseline);
+  page.detection = DetectionAtThresholds(groups);
   for (const Group& g : groups) page.runs.insert(page.runs.end(), g.runs.begin(), g.runs.end());
 
   StagingDir figures(ctx.run_dir / "figures");
   page.figures = WriteComparisonFigures(figures.path(), groups, options.classes);
   for (FigureRef& f : WriteCalibrationFigures(figures.path(), groups)) {
     page.figures.push_back(std::move(f));
+  }
+  for (FigureRef& f : WriteDetectionFigure(figures.path(), page.detection)) {
+    page.figures.push_back(std::move(f));
+  }
+  if (!options.sweep.empty()) {
+    for (FigureRef& f : WriteSweepFigures(figures.path(), groups, options.sweep)) {
+      page.figures.push_back(std::move(f));
+    }
   }
   fs::create_directories(figures.path() / "maps");
   for (const RunData* r : page.runs) {
@@ -141,6 +169,11 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
   WriteFileAtomic(ctx.run_dir / "table4.tex", Table4Latex(page.table));
   WriteFileAtomic(ctx.run_dir / "table4.csv", Table4Csv(page.table));
   WriteFileAtomic(ctx.run_dir / "label_stability.csv", LabelStabilityCsv(page.runs));
+  WriteOrRemove(ctx.run_dir / "variants.csv", page.variants.empty() ? "" : VariantsCsv(page.variants));
+  WriteOrRemove(ctx.run_dir / "variants.md",
+                page.variants.empty() ? "" : VariantsMarkdown(page.variants));
+  WriteOrRemove(ctx.run_dir / "detection.csv",
+                page.detection.empty() ? "" : DetectionCsv(page.detection));
   if (!page.findings.empty()) {
     WriteFileAtomic(ctx.run_dir / "findings.csv", FindingsCsv(page.findings));
     WriteFileAtomic(ctx.run_dir / "findings.md", FindingsMarkdown(page.findings));
@@ -153,7 +186,8 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
     if (entry.is_regular_file()) ctx.run->AddArtifact(db::Role::kOut, entry.path());
   }
   for (const char* f : {"table4.md", "table4.tex", "table4.csv", "label_stability.csv",
-                        "findings.csv", "findings.md", "index.html"}) {
+                        "findings.csv", "findings.md", "variants.csv", "variants.md",
+                        "detection.csv", "index.html"}) {
     if (fs::exists(ctx.run_dir / f)) ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / f);
   }
   ctx.Log("report of " + std::to_string(runs.size()) + " runs (" + std::to_string(groups.size()) +

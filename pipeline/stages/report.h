@@ -16,6 +16,8 @@ struct ReportOptions {
   std::vector<std::string> classes = {"person", "chair", "sofa", "table"};  // Fig. 14 panels
   std::string reference = "paper";  // paper (data/paper/table4.csv) | a CSV file | none
   std::string title;                // page title; empty = "semexp report: NAME"
+  std::string sweep;     // STAGE.OPTION: figures of each metric against its recorded value
+  std::string baseline;  // the variants' baseline configuration; empty = each one's closest
 
   // Throws UsageError naming the option.
   void Check() const;

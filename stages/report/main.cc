@@ -20,6 +20,12 @@ int main(int argc, char** argv) {
                  "Reference values beside ours: paper (data/paper/table4.csv, paper_house runs "
                  "only) | CSV file | none");
   cli.add_option("--title", opts.title, "Page title (default: semexp report: NAME)");
+  cli.add_option("--sweep", opts.sweep,
+                 "STAGE.OPTION (e.g. explore.alpha): draw each metric against the runs' recorded "
+                 "value of it, one point per configuration (default: none)");
+  cli.add_option("--baseline", opts.baseline,
+                 "Configuration the variant table compares every other with (default: each "
+                 "configuration's closest earlier one)");
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
       [&](semexp::app::StageContext& ctx) { semexp::stages::RunReport(opts, ctx); });

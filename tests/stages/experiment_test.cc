@@ -132,6 +132,28 @@ TEST(Experiment, JsonJobListForWorkflowEngines) {
   EXPECT_FALSE(jobs.contains("report"));
 }
 
+// The file's `report` options reach the report command; a bad one is refused by `check` as the
+// report itself would refuse it.
+TEST(Experiment, ReportOptionsFromTheFile) {
+  TempDir dir;
+  WriteText(dir / "tiny.yaml", Experiment("") + "report: {sweep: explore.alpha, baseline: svoi}\n");
+  const CommandResult r = RunStage(
+      "semexp-experiment", "json " + (dir / "tiny.yaml").string() + " --runs-root R --report P");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string line = nlohmann::json::parse(r.out)["report"]["command_line"];
+  EXPECT_NE(line.find(" --baseline svoi --sweep explore.alpha R/tiny/volumetric/seed_1 "),
+            std::string::npos)
+      << line;
+  WriteText(dir / "bad.yaml", Experiment("") + "report: {sweep: alpha}\n");
+  const CommandResult bad = RunStage("semexp-experiment",
+                                     "check " + (dir / "bad.yaml").string() + " --report P --bin " +
+                                         std::string(SEMEXP_BIN_DIR));
+  EXPECT_EQ(bad.exit_code, 1) << bad.out;
+  EXPECT_NE(bad.err.find("bad.yaml: report: semexp-report: usage: --sweep: expected explore.OPTION"),
+            std::string::npos)
+      << bad.err;
+}
+
 // `check` runs each distinct stage command with --check-options: a bad value or a misspelt
 // option fails before any run, naming the file, the stage and the configuration, and nothing
 // is written; a good file passes.

@@ -23,11 +23,12 @@ using testing::QueryDouble;
 using testing::WorldFile;
 
 // A run through explore → metrics → render (or only explore when `full` is false).
-void MakeRun(const fs::path& run, const std::string& utility, int seed, bool full = true) {
+void MakeRun(const fs::path& run, const std::string& utility, int seed, bool full = true,
+             const std::string& extra = "") {
   ASSERT_EQ(RunStage("semexp-explore", "--quiet --world " + WorldFile("simple_room") +
                                            " --iterations 5 --width 160 --height 120 --utility " +
                                            utility + " --seed " + std::to_string(seed) + " --run " +
-                                           run.string())
+                                           run.string() + extra)
                 .exit_code,
             0);
   if (!full) return;
@@ -46,6 +47,8 @@ class Report : public ::testing::Test {
     MakeRun(*dir_ / "svoi_1", "svoi", 1);
     MakeRun(*dir_ / "svoi_2", "svoi", 2);
     MakeRun(*dir_ / "vol", "volumetric", 1);
+    // Another alpha: a variant of svoi and a second point of an alpha sweep.
+    MakeRun(*dir_ / "svoi_a06", "svoi", 1, true, " --alpha 0.6 --beta 0.4 --name svoi_a06");
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -184,15 +187,23 @@ TEST_F(Report, Table4EqualsTheRunsMetrics) {
 
 TEST_F(Report, IndexLoadsInHeadlessChromium) {
   const fs::path out = *dir_ / "report_html";
-  ASSERT_EQ(RunStage("semexp-report", "--quiet --out " + out.string() + " " + Runs()).exit_code, 0);
+  const CommandResult report =
+      RunStage("semexp-report", "--quiet --sweep explore.alpha --out " + out.string() + " " +
+                                    Runs() + " " + (*dir_ / "svoi_a06").string());
+  ASSERT_EQ(report.exit_code, 0) << report.err;
   const std::string html = ReadText(out / "index.html");
   int images = 0;
   for (size_t p = html.find("<img "); p != std::string::npos; p = html.find("<img ", p + 1)) {
     ++images;
   }
-  // Three maps; coverage and four class plots; the reliability diagram and the two sufficiency
-  // sensitivity plots.
-  EXPECT_EQ(images, 3 + 5 + 3);
+  // Four maps; coverage and four class plots; the reliability diagram, the two sufficiency and
+  // the detection threshold sensitivity plots; coverage, objects and label accuracy vs alpha.
+  EXPECT_EQ(images, 4 + 5 + 4 + 3);
+  EXPECT_NE(html.find("figures/fig_sweep_alpha_objects.png"), std::string::npos);
+  EXPECT_NE(html.find("<td>svoi_a06</td><td>svoi</td><td>alpha 0.6 (0.3), beta 0.4 (0.7)</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("id=\"detection-table\""), std::string::npos);
+  EXPECT_EQ(testing::ReadCsv(out / "detection.csv", true).size(), 3u * 10u);
 
   // The page's script counts images that decoded; Chromium runs it and dumps the DOM.
   TempDir profile;

@@ -1,0 +1,206 @@
+#include "pipeline/report/sweep_figures.h"
+
+#include <algorithm>
+#include <functional>
+#include <optional>
+
+#include "pipeline/core/error.h"
+#include "pipeline/metrics/map_metrics.h"
+#include "pipeline/plot/plot.h"
+#include "pipeline/report/table4.h"
+#include "pipeline/report/variants.h"
+
+namespace semexp::report {
+namespace {
+
+double RecordedNumber(const RunData& r, const std::string& option) {
+  const Settings settings = RecordedSettings(r);
+  const auto it = settings.find(option);
+  const std::string db_file = (r.dir / "run.db").string();
+  Require(it != settings.end(), db_file, option,
+          "not recorded (--sweep takes STAGE.OPTION of explore or metrics, e.g. explore.alpha)");
+  size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  Require(used == it->second.size() && used > 0, db_file, option,
+          "recorded '" + it->second + "', not a number");
+  return value;
+}
+
+using Value = std::function<std::optional<double>(const RunData&)>;
+
+// One series: `value` of each point's runs, mean and band, against the parameter.
+plot::Series SweepSeries(const std::vector<SweepPoint>& points, const std::string& title,
+                         const Value& value) {
+  plot::Series s;
+  s.title = title;
+  bool band = true;
+  for (const SweepPoint& p : points) {
+    std::vector<double> values;
+    for (const RunData* r : p.group->runs) {
+      if (const std::optional<double> v = value(*r)) values.push_back(*v);
+    }
+    if (values.empty()) continue;
+    const Summary m = Summarize(values);
+    s.x.push_back(p.value);
+    s.y.push_back(m.mean);
+    s.y_low.push_back(m.mean - m.half_width);
+    s.y_high.push_back(m.mean + m.half_width);
+    band = band && m.n > 1;
+  }
+  if (!band) {
+    s.y_low.clear();
+    s.y_high.clear();
+  }
+  return s;
+}
+
+std::optional<double> FinalCoverage(const RunData& r) {
+  if (r.iterations.empty()) return std::nullopt;
+  return CoveragePercent(r, r.iterations.size() - 1, nullptr);
+}
+std::optional<double> LabelAccuracy(const RunData& r) {
+  if (r.iterations.empty() || !r.iterations.back().label_accuracy) return std::nullopt;
+  return 100 * *r.iterations.back().label_accuracy;
+}
+
+// "alpha" of "explore.alpha", as a file-name part.
+std::string OptionStem(const std::string& option) {
+  std::string stem = option.substr(option.find('.') + 1);
+  std::replace(stem.begin(), stem.end(), '-', '_');
+  return stem;
+}
+
+}  // namespace
+
+std::vector<SweepPoint> SweepPoints(const std::vector<Group>& groups, const std::string& option) {
+  std::vector<SweepPoint> points;
+  for (const Group& g : groups) {
+    const double value = RecordedNumber(*g.runs.front(), option);
+    for (const RunData* r : g.runs) {
+      Require(RecordedNumber(*r, option) == value, (r->dir / "run.db").string(), option,
+              "differs from the other runs of configuration '" + g.label + "'");
+    }
+    points.push_back({value, &g});
+  }
+  std::stable_sort(points.begin(), points.end(),
+                   [](const SweepPoint& a, const SweepPoint& b) { return a.value < b.value; });
+  return points;
+}
+
+std::vector<FigureRef> WriteSweepFigures(const std::filesystem::path& dir,
+                                         const std::vector<Group>& groups,
+                                         const std::string& option) {
+  const std::vector<SweepPoint> points = SweepPoints(groups, option);
+  if (points.size() < 2) return {};
+  const std::string stem = OptionStem(option);
+  const std::string label = option.substr(option.find('.') + 1);
+  const std::string band =
+      " One point per configuration, the mean over its seeds with a 95 % interval (band).";
+  auto make = [&](const std::string& what, const std::string& ylabel) {
+    plot::Plot p;
+    p.name = "fig_sweep_" + stem + "_" + what;
+    p.xlabel = label + " (" + option + ")";
+    p.ylabel = ylabel;
+    p.ymin = 0;
+    return p;
+  };
+  std::vector<FigureRef> out;
+  plot::Plot coverage = make("coverage", "final coverage (%)");
+  coverage.title = "Coverage vs " + label;
+  coverage.series.push_back(SweepSeries(points, "coverage", FinalCoverage));
+  plot::Plot objects = make("objects", "objects");
+  objects.title = "Detected and sufficiently labelled objects vs " + label;
+  objects.series.push_back(SweepSeries(
+      points, "detected", [](const RunData& r) -> std::optional<double> { return r.detected(); }));
+  objects.series.push_back(
+      SweepSeries(points, "sufficiently labelled",
+                  [](const RunData& r) -> std::optional<double> { return r.sufficiently_labelled(); }));
+  plot::Plot labels = make("labels", "label accuracy (%)");
+  labels.title = "Label accuracy vs " + label;
+  labels.series.push_back(SweepSeries(points, "label accuracy", LabelAccuracy));
+  for (plot::Plot* p : {&coverage, &objects, &labels}) {
+    if (p->series.front().x.empty()) continue;
+    plot::WritePlot(dir, *p);
+    out.push_back({"Sweep", p->name, p->title + ": the runs' recorded " + option + "." + band});
+  }
+  return out;
+}
+
+std::vector<DetectionRow> DetectionAtThresholds(const std::vector<Group>& groups) {
+  std::vector<DetectionRow> rows;
+  for (const Group& g : groups) {
+    if (g.runs.front()->objects.empty()) continue;
+    DetectionRow row;
+    row.label = g.label;
+    for (int t = 1; t <= kDetectionThresholds; ++t) {
+      std::vector<double> detected;
+      for (const RunData* r : g.runs) {
+        int n = 0;
+        for (const ObjectRow& o : r->objects) {
+          n += metrics::Detected(static_cast<uint64_t>(o.occupied_with_class), t) ? 1 : 0;
+        }
+        detected.push_back(n);
+      }
+      row.detected.push_back(Summarize(detected));
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string DetectionCsv(const std::vector<DetectionRow>& rows) {
+  std::string out = "configuration,threshold,detected,detected_ci95,seeds\n";
+  for (const DetectionRow& row : rows) {
+    for (size_t t = 0; t < row.detected.size(); ++t) {
+      const Summary& s = row.detected[t];
+      out += CsvField(row.label) + "," + std::to_string(t + 1) + "," + FormatFixed(s.mean, 2) +
+             "," + (s.n > 1 ? FormatFixed(s.half_width, 2) : "") + "," + std::to_string(s.n) +
+             "\n";
+    }
+  }
+  return out;
+}
+
+std::vector<FigureRef> WriteDetectionFigure(const std::filesystem::path& dir,
+                                            const std::vector<DetectionRow>& rows) {
+  if (rows.empty()) return {};
+  plot::Plot p;
+  p.name = "fig_detection_threshold";
+  p.title = "Detected objects vs the detection threshold";
+  p.xlabel = "least occupied voxels of the object's class";
+  p.ylabel = "detected objects";
+  p.ymin = 0;
+  p.key = "bottom left";
+  bool several = false;
+  for (const DetectionRow& row : rows) {
+    plot::Series s;
+    s.title = row.label;
+    for (size_t t = 0; t < row.detected.size(); ++t) {
+      const Summary& m = row.detected[t];
+      s.x.push_back(static_cast<double>(t + 1));
+      s.y.push_back(m.mean);
+      if (m.n > 1) {
+        s.y_low.push_back(std::max(0.0, m.mean - m.half_width));
+        s.y_high.push_back(m.mean + m.half_width);
+        several = true;
+      }
+    }
+    if (s.y_low.size() != s.x.size()) {
+      s.y_low.clear();
+      s.y_high.clear();
+    }
+    p.series.push_back(std::move(s));
+  }
+  plot::WritePlot(dir, p);
+  return {{"Sensitivity", p.name,
+           "Objects detected on the final maps as the detection threshold varies: the same maps' "
+           "object counts measured again, nothing re-explored; Table 4 uses 3 voxels." +
+               std::string(several ? " Bands: 95 % interval over seeds." : "")}};
+}
+
+}  // namespace semexp::report
