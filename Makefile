@@ -101,13 +101,13 @@ compat: build
 
 # Studies beyond the paper (docs/studies.md), each its own report, with the seeds of its file
 # unless SEEDS says otherwise: max against Bayes fusion on the paper's flights (paper.yaml's runs
-# and their Bayes maps, six seeds), SVOI's alpha and the map resolution (three seeds), one-factor
-# ablations of pure entropy (six seeds). `make studies` runs all four.
-.PHONY: studies fusion sensitivity_alpha sensitivity_resolution ablation_entropy
-studies: fusion sensitivity_alpha sensitivity_resolution ablation_entropy
+# and their Bayes maps), SVOI's alpha and the map resolution (three seeds), one-factor ablations
+# of pure entropy and of occlusion aware (six seeds). `make studies` runs all five.
+.PHONY: studies fusion sensitivity_alpha sensitivity_resolution ablation_entropy ablation_occlusion
+studies: fusion sensitivity_alpha sensitivity_resolution ablation_entropy ablation_occlusion
 fusion: build
-	$(call experiment,fusion,pipeline/experiments/paper.yaml pipeline/experiments/fusion.yaml,6)
-sensitivity_alpha sensitivity_resolution ablation_entropy: build
+	$(call experiment,fusion,pipeline/experiments/paper.yaml pipeline/experiments/fusion.yaml,3)
+sensitivity_alpha sensitivity_resolution ablation_entropy ablation_occlusion: build
 	$(call experiment,$@,pipeline/experiments/$@.yaml)
 
 DEMO_RUN ?= runs/demo

@@ -1,5 +1,6 @@
 #include "pipeline/app/recorded_options.h"
 
+#include <map>
 #include <set>
 #include <vector>
 
@@ -31,6 +32,16 @@ namespace {
 
 // Options every stage has (Stage's own, not the stage's): recorded, never re-parsed.
 const std::set<std::string> kCommon = {"run", "config", "quiet", "progress", "help", "version"};
+
+// Options a stage gained after runs were recorded, with the value that reproduces what a run
+// recorded before did: a record without one parses as if it had been given this value. Only
+// additions whose old behaviour is exactly that value belong here; a renamed or removed option
+// stays an error.
+const std::map<std::string, std::map<std::string, std::string>>& AddedOptions() {
+  static const std::map<std::string, std::map<std::string, std::string>> kAdded = {
+      {"explore", {{"map-fusion", "loop"}}}};
+  return kAdded;
+}
 
 // The long names of the options `cli` declares, less the common ones.
 std::set<std::string> Declared(const CLI::App& cli) {
@@ -67,10 +78,17 @@ void ParseRecordedOptions(const RecordedOptions& recorded, CLI::App& cli,
   const std::string db_file = db_path.string();
   const std::string field = OptionsField(recorded);
   const std::set<std::string> declared = Declared(cli);
-  CheckKeys(recorded.options, declared, db_file, field, stage);
+  nlohmann::json options = recorded.options;
+  if (const auto added = AddedOptions().find(stage); added != AddedOptions().end() &&
+                                                     options.is_object()) {
+    for (const auto& [name, before] : added->second) {
+      if (!options.contains(name)) options[name] = before;
+    }
+  }
+  CheckKeys(options, declared, db_file, field, stage);
   std::vector<std::string> args = {"semexp-" + stage};
   try {
-    for (const auto& [key, value] : recorded.options.items()) {
+    for (const auto& [key, value] : options.items()) {
       if (declared.count(key) == 0) continue;  // a common option
       if (const auto it = replace.find(key); it != replace.end()) {
         args.insert(args.end(), {"--" + key, it->second});

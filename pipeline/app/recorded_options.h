@@ -29,7 +29,8 @@ std::optional<RecordedOptions> RecordedOptionsJson(db::Database& database, const
 // later stage reuses exactly the options an earlier one ran with. Strict: every option `cli`
 // declares must be recorded and every recorded key must be one `cli` declares, except the
 // options every stage has (run, config, quiet, progress, help, version), which are not the
-// stage's and are ignored. Empty values are left at their defaults; a key in `replace` is required
+// stage's and are ignored, and options the stage gained later whose absence means one known value
+// (recorded_options.cc lists them: explore --map-fusion, loop). Empty values are left at their defaults; a key in `replace` is required
 // like any other but parsed with the given value instead (e.g. a path the run now keeps
 // elsewhere). Throws Error(db_path, "stage_runs ID options_json", ...) naming the first missing
 // ("missing option --x") or unknown ("unknown option --y (renamed?)") key, or what does not

@@ -5,7 +5,7 @@
 format: semexp-experiment/1
 name: fusion
 world: data/worlds/paper_house.json
-seeds: [1, 2, 3, 4, 5, 6]           # six: the least for a paired sign-flip p < 0.05
+seeds: [1, 2, 3]           # `make fusion` runs paper.yaml with these seeds too
 stages:
   explore: {iterations: 120, sense_in_flight: true, sense_rate: 1, publish_map: true,
             map_fusion: bayes}

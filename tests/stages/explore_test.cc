@@ -420,6 +420,12 @@ TEST(Explore, ReplayRefusesARecordThatIsNotExploresOptions) {
   r = RunStage("semexp-replay", replay);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "semexp-replay: error: " + where + "unknown option --gain-radius (renamed?)\n");
+
+  // An option explore gained later: a record from before it parses as it ran (map-fusion loop),
+  // so replay gets as far as the map this run never fused.
+  edit("json_remove(json_remove(options_json, '$.gain-radius'), '$.map-fusion')");
+  r = RunStage("semexp-replay", replay);
+  EXPECT_NE(r.err.find("map/changes.log: not found"), std::string::npos) << r.err;
 }
 
 TEST(Explore, BadInputIsRefusedBeforeAnyWork) {
