@@ -11,4 +11,11 @@ std::filesystem::path DataDir() {
   return SEMEXP_SOURCE_DATA_DIR;
 }
 
+std::filesystem::path ThreeJsDir() {
+  if (const char* env = std::getenv("SEMEXP_THREE_JS_DIR"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return "/usr/share/javascript/three";
+}
+
 }  // namespace semexp

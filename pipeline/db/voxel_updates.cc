@@ -116,6 +116,28 @@ void ScanFusedClasses(Database& db, const std::function<void(const FusedClassRow
   }
 }
 
+void ScanVoxelHistory(Database& db, const std::function<void(const HistoryScanRow&)>& row) {
+  auto q = db.Prepare(
+      "SELECT key_x, key_y, key_z, frame, iteration, observed_class, observed_conf, fused_class,"
+      " fused_conf, visits, occupancy FROM voxel_updates AS u"
+      " WHERE EXISTS (SELECT 1 FROM stage_runs AS s WHERE s.id = u.stage_run_id AND s.status = 'ok')"
+      " ORDER BY key_x, key_y, key_z, id");
+  HistoryScanRow r;
+  while (q.Step()) {
+    r.update.key = {static_cast<int>(q.Int64(0)), static_cast<int>(q.Int64(1)),
+                    static_cast<int>(q.Int64(2))};
+    r.frame = q.Text(3);
+    r.iteration = static_cast<int>(q.Int64(4));
+    r.update.observed_class = OptionalInt(q, 5);
+    r.update.observed_conf = OptionalDouble(q, 6);
+    r.update.fused_class = OptionalInt(q, 7);
+    r.update.fused_conf = OptionalDouble(q, 8);
+    r.update.visits = static_cast<int>(q.Int64(9));
+    r.update.occupancy = q.Double(10);
+    row(r);
+  }
+}
+
 void ScanUpdateKeys(Database& db, const std::function<void(const UpdateKey&)>& key) {
   // The index holds the keys in order: a covering scan that skips repeated keys cheaply.
   auto q =

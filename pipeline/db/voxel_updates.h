@@ -107,6 +107,17 @@ struct FusedClassRow {
 // Streams kFlipScanSql's rows to `row`, one at a time: memory independent of the table's size.
 void ScanFusedClasses(Database& db, const std::function<void(const FusedClassRow&)>& row);
 
+// One row of the whole history, as ScanVoxelHistory streams it.
+struct HistoryScanRow {
+  std::string frame;  // frame timestamp
+  int iteration = 0;
+  VoxelUpdateRow update;
+};
+
+// Streams every update of fuse runs that ended 'ok' to `row`, in key order and, per voxel, in
+// update order (the index voxel_updates_by_key, no sort): memory independent of the table's size.
+void ScanVoxelHistory(Database& db, const std::function<void(const HistoryScanRow&)>& row);
+
 // Streams every distinct recorded key, in key order (one covering walk of the key index, of all
 // rows whatever their fuse run's status), to `key`.
 void ScanUpdateKeys(Database& db, const std::function<void(const UpdateKey&)>& key);

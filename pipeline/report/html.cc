@@ -22,6 +22,9 @@ figure { margin: 0; flex: 1 1 30em; max-width: 100%; }
 figure img { width: 100%; border: 1px solid #eee; }
 figcaption { font-size: .9em; color: #444; }
 .maps figure { flex: 1 1 22em; }
+.legend { display: flex; flex-wrap: wrap; gap: .3em 1em; font-size: .9em; }
+.legend .entry { display: inline-flex; align-items: center; gap: .3em; }
+.swatch { display: inline-block; width: 1em; height: 1em; border: 1px solid #999; }
 .agree { color: #1a7f37; } .disagree { color: #b3261e; } .cannot { color: #6b5b00; }
 pre { background: #f6f6f6; padding: .6em; overflow-x: auto; font-size: .85em; }
 code { font-size: .9em; } .status { color: #666; font-size: .85em; }
@@ -196,7 +199,16 @@ std::string FiguresSection(const IndexPage& page) {
   std::string h =
       "<h2 id=\"maps\">Fig. 12 &mdash; maps after the last iteration</h2>\n"
       "<p>Occupied voxels in ADE20K class colours, the flown path and the "
-      "viewpoints.</p>\n<div class=\"figs maps\">\n";
+      "viewpoints.</p>\n";
+  if (!page.map_legend.empty()) {
+    h += "<p class=\"legend\" id=\"map-legend\">";
+    for (const auto& [name, color] : page.map_legend) {
+      h += "<span class=\"entry\"><span class=\"swatch\" style=\"background:" + HtmlEscape(color) +
+           "\"></span>" + HtmlEscape(name) + "</span> ";
+    }
+    h += "</p>\n";
+  }
+  h += "<div class=\"figs maps\">\n";
   for (const MapFigure& m : page.maps) {
     h += "<figure><a href=\"" + HtmlEscape(m.path) + "\"><img src=\"" + HtmlEscape(m.path) +
          "\" alt=\"map " + HtmlEscape(m.label) + "\"></a><figcaption>" + HtmlEscape(m.label) +
@@ -340,6 +352,13 @@ std::string RenderIndex(const IndexPage& page) {
        std::to_string(page.runs.size()) + " runs in " + std::to_string(page.table.size()) +
        " configurations. Every figure links its PNG, SVG, PDF, data and gnuplot script.</p>\n"
        "<p class=\"status\" id=\"figure-status\">figures loading</p>\n";
+  if (page.viewer_runs > 0) {
+    h += "<p id=\"viewer-link\"><a href=\"viewer/index.html\">Walk through the maps</a>: the "
+         "interactive viewer of all " +
+         std::to_string(page.viewer_runs) +
+         " runs (three.js): the map after any iteration, colours by class, confidence, visits or "
+         "correctness, a voxel's label history on a click, two runs side by side.</p>\n";
+  }
   h += TableSection(page) + FindingsSection(page) + VariantsSection(page) +
        CalibrationSection(page) + DetectionSection(page) + FiguresSection(page) +
        StabilitySection(page) + RunsSection(page);

@@ -32,6 +32,9 @@ struct IndexPage {
   std::vector<FigureRef> figures;  // in figures/
   std::vector<MapFigure> maps;     // Fig. 12
   std::vector<const RunData*> runs;
+  size_t viewer_runs = 0;  // runs in viewer/index.html (0 = no viewer)
+  // Fig. 12's legend: the classes the maps show, by name, with their colours ("#rrggbb").
+  std::vector<std::pair<std::string, std::string>> map_legend;
 };
 
 std::string RenderIndex(const IndexPage& page);

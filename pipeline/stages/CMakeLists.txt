@@ -23,12 +23,12 @@ semexp_stage_body(replay SOURCES replay.cc
 # The map states of a fused run (its map-state log), for every stage after fuse.
 semexp_stage_body(map_states SOURCES run_map_states.cc LIBS semexp_map)
 semexp_stage_body(metrics SOURCES metrics.cc LIBS semexp_metrics semexp_stage_map_states)
-semexp_stage_body(render SOURCES render.cc render_plots.cc
-  LIBS semexp_render semexp_plot semexp_stage_map_states)
+semexp_stage_body(render SOURCES render.cc render_plots.cc viewer_data.cc
+  LIBS semexp_render semexp_plot semexp_stage_map_states semexp_metrics semexp_world OpenSSL::Crypto)
 # Which stage run published a run's map, and its options (fuse's, or explore's --publish-map).
 semexp_stage_body(map_record SOURCES map_record.cc
   LIBS semexp_stage_explore_options semexp_stage_fuse)
-semexp_stage_body(report SOURCES report.cc LIBS semexp_report semexp_stage_map_record)
+semexp_stage_body(report SOURCES report.cc LIBS semexp_report semexp_stage_map_record semexp_render)
 semexp_stage_body(audit SOURCES audit.cc audit_voxel.cc audit_flips.cc audit_object.cc
   LIBS semexp_audit semexp_stage_map_record)
 semexp_stage_body(experiment SOURCES experiment.cc

@@ -17,6 +17,8 @@
 #include "pipeline/render/scene.h"
 #include "pipeline/render/view.h"
 #include "pipeline/stages/render_plots.h"
+#include "pipeline/stages/viewer_data.h"
+#include "pipeline/world/world.h"
 
 namespace semexp::stages {
 
@@ -159,6 +161,16 @@ void RunRender(const RenderOptions& options, app::StageContext& ctx) {
         throw Error(file, e.field(), e.message());
       }
     }
+  }
+  if (options.viewer) {
+    std::optional<world::World> world;
+    if (fs::is_regular_file(run.world())) world = world::LoadWorld(run.world());
+    const ViewerDataSizes sizes = WriteViewerData(ctx.run_dir, flight, labels,
+                                                  world ? &*world : nullptr, *ctx.db, staging.path());
+    ctx.Log("viewer data: " + std::to_string(sizes.voxels) + " voxels, " +
+            std::to_string(sizes.events) + " state changes, " + std::to_string(sizes.history_rows) +
+            " history rows (" + std::to_string((sizes.map_bytes + 512) / 1024) + " + " +
+            std::to_string((sizes.history_bytes + 512) / 1024) + " KiB)");
   }
   staging.Commit();
   ctx.run->AddArtifact(db::Role::kIn, run.flight_yaml());

@@ -21,6 +21,9 @@ struct RenderOptions {
   // Also plot run.db's metrics (coverage, voxel types, classes) into figures/plots/ with
   // gnuplot; needs semexp-metrics to have run.
   bool plots = true;
+  // Also write the interactive viewer's data (figures/viewer_map.js, viewer_history.js) from
+  // the map-state log and the voxel history (schemas/viewer.md).
+  bool viewer = true;
 
   // Throws UsageError naming the option.
   void Check() const;

@@ -1,7 +1,9 @@
 #include "pipeline/stages/report.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
+#include <set>
 
 #include "pipeline/app/cli.h"
 #include "pipeline/app/recorded_options.h"
@@ -10,12 +12,16 @@
 #include "pipeline/core/fs.h"
 #include "pipeline/core/paths.h"
 #include "pipeline/core/progress.h"
+#include "pipeline/core/labels.h"
+#include "pipeline/io/flight.h"
 #include "pipeline/io/run_layout.h"
+#include "pipeline/render/scene.h"
 #include "pipeline/report/calibration_figures.h"
 #include "pipeline/report/claims.h"
 #include "pipeline/report/figures.h"
 #include "pipeline/report/html.h"
 #include "pipeline/report/table4.h"
+#include "pipeline/report/viewer_page.h"
 #include "pipeline/stages/explore_options.h"
 #include "pipeline/stages/map_record.h"
 #include "pipeline/stages/map_choices.h"
@@ -67,6 +73,73 @@ void WriteOrRemove(const fs::path& file, const std::string& text) {
 
 std::string MapFileName(const RunData& r) {
   return r.Slug() + "_seed" + std::to_string(r.seed) + ".png";
+}
+
+// The classes with occupied voxels on any run's final map, in label-set order, with the colours
+// the map figures draw them in; unlabelled voxels last.
+std::vector<std::pair<std::string, std::string>> MapLegend(const std::vector<const RunData*>& runs) {
+  std::set<std::string> shown;
+  std::string label_set;
+  for (const RunData* r : runs) {
+    if (label_set.empty() && fs::is_directory(io::RunLayout(r->dir).flight())) {
+      label_set = io::ReadFlight(io::RunLayout(r->dir).flight()).label_set;
+    }
+    for (const auto& [name, voxels] : r->class_voxels) {
+      if (!voxels.empty() && voxels.back() > 0) shown.insert(name);
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> legend;
+  if (label_set.empty()) return legend;
+  auto hex = [](const Rgb& c) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
+    return std::string(buf);
+  };
+  const LabelSet labels = LabelSet::LoadNamed(label_set);
+  for (const LabelClass& c : labels.classes()) {
+    if (shown.count(c.name) != 0) legend.emplace_back(c.name, hex(c.color));
+  }
+  if (!legend.empty()) legend.emplace_back("unlabelled", hex(render::kUnlabelledColor));
+  return legend;
+}
+
+// Stages viewer/ (three.js, the viewer script, each run's data from RUN/figures/viewer_*.js
+// that semexp-render wrote) and publishes it; removes an earlier viewer/ when no run has data.
+std::vector<ViewerRun> StageViewer(const std::vector<const RunData*>& runs,
+                                   const std::string& title, const fs::path& report_dir) {
+  std::vector<ViewerRun> out;
+  for (const RunData* r : runs) {
+    const fs::path figures = io::RunLayout(r->dir).figures().dir();
+    if (!fs::is_regular_file(figures / "viewer_map.js")) continue;
+    const std::string id = r->Slug() + "_seed" + std::to_string(r->seed);
+    out.push_back({id, r->Label() + ", seed " + std::to_string(r->seed), "data/" + id + "_map.js",
+                   "data/" + id + "_history.js"});
+  }
+  if (out.empty()) {
+    fs::remove_all(report_dir / "viewer");
+    return out;
+  }
+  StagingDir viewer(report_dir / "viewer");
+  const fs::path three = ThreeJsDir();
+  for (const fs::path& f : {three / "three.min.js", three / "examples/js/controls/OrbitControls.js"}) {
+    Require(fs::is_regular_file(f), f.string(), "",
+            "not found: the map viewer needs Debian's libjs-three (make deps), or set "
+            "SEMEXP_THREE_JS_DIR");
+    fs::copy_file(f, viewer.path() / f.filename());
+  }
+  fs::copy_file(DataDir() / "viewer" / "viewer.js", viewer.path() / "viewer.js");
+  fs::create_directories(viewer.path() / "data");
+  size_t i = 0;
+  for (const RunData* r : runs) {
+    const fs::path figures = io::RunLayout(r->dir).figures().dir();
+    if (!fs::is_regular_file(figures / "viewer_map.js")) continue;
+    fs::copy_file(figures / "viewer_map.js", viewer.path() / out[i].map);
+    fs::copy_file(figures / "viewer_history.js", viewer.path() / out[i].history);
+    ++i;
+  }
+  WriteFileAtomic(viewer.path() / "index.html", ViewerIndex(title, out));
+  viewer.Commit();
+  return out;
 }
 
 }  // namespace
@@ -157,6 +230,10 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
     page.maps.push_back(
         {r->Label() + ", seed " + std::to_string(r->seed), "figures/maps/" + MapFileName(*r)});
   }
+
+  page.map_legend = MapLegend(page.runs);
+  const std::vector<ViewerRun> viewer_runs = StageViewer(page.runs, page.title, ctx.run_dir);
+  page.viewer_runs = viewer_runs.size();
 
   for (const RunData& r : runs) {
     const io::RunLayout run(r.dir);

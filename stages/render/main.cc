@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   cli.add_option("--height", opts.height, "Image height in pixels");
   cli.add_option("--snapshots", opts.snapshots, "Also render map/snapshots/*.ot (true|false)");
   cli.add_option("--path", opts.path, "Draw the flown path and viewpoints (true|false)");
+  cli.add_option("--viewer", opts.viewer,
+                 "Also write the report viewer's data from the map-state log (true|false)");
   cli.add_option("--plots", opts.plots,
                  "Also plot run.db's metrics into RUN/figures/plots/ with gnuplot (true|false)");
   return stage.Main(

@@ -13,6 +13,8 @@ set(SEMEXP_STAGE_TEST_LIBS_fuse semexp_world semexp_segmentation
 set(SEMEXP_STAGE_TEST_LIBS_explore semexp_world semexp_metrics semexp_planner
     semexp_stage_explore_options)
 set(SEMEXP_STAGE_TEST_LIBS_render semexp_io)
+set(SEMEXP_STAGE_TEST_LIBS_viewer semexp_io semexp_db semexp_stage_map_states)
+set(SEMEXP_STAGE_TEST_COST_viewer 30)
 set(SEMEXP_STAGE_TEST_LIBS_metrics semexp_world)
 set(SEMEXP_STAGE_TEST_LIBS_audit semexp_cloud semexp_io)
 # Bad input across every stage writes a float TIFF (NaN depth) with OpenCV.
@@ -25,7 +27,7 @@ set(SEMEXP_STAGE_TEST_COST_kill 30)
 set(SEMEXP_STAGE_TEST_COST_map_states 40)
 set(SEMEXP_STAGE_TEST_LIBS_map_states semexp_map semexp_cloud)
 foreach(stage simulate segment annotate fuse explore replay metrics render report
-    experiment import audit bad_input kill map_states)
+    experiment import audit bad_input kill map_states viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_test.cc)
     semexp_test(test_stage_${stage} SOURCES ${stage}_test.cc
                 LIBS semexp_db semexp_io ${SEMEXP_STAGE_TEST_LIBS_${stage}}

@@ -107,7 +107,7 @@ TEST_F(RenderStage, MapFigureHasTheSizeAndShowsTheMap) {
 }
 
 TEST_F(RenderStage, OneFigurePerSnapshot) {
-  std::set<std::string> want = {"map.png", "plots"};
+  std::set<std::string> want = {"map.png", "plots", "viewer_map.js", "viewer_history.js"};
   for (const std::string& name : Names(Run() / "map" / "snapshots")) {
     ASSERT_EQ(name.size(), 12U) << name;  // iter_NNNN.ot
     want.insert("snapshot_" + name.substr(0, 9) + ".png");
@@ -115,7 +115,7 @@ TEST_F(RenderStage, OneFigurePerSnapshot) {
   EXPECT_GE(want.size(), 4U);  // --snapshot-every 2 over 4 iterations
   EXPECT_EQ(Names(Run() / "figures"), want);
   for (const std::string& name : want) {
-    if (name == "plots") continue;
+    if (name == "plots" || name.rfind("viewer_", 0) == 0) continue;
     const ImageU8 image = io::ReadPngRgb(Run() / "figures" / name);
     EXPECT_EQ(image.width, 320) << name;
     EXPECT_EQ(image.height, 240) << name;
@@ -126,7 +126,7 @@ TEST_F(RenderStage, OneFigurePerSnapshot) {
       " (SELECT max(id) FROM stage_runs WHERE stage = 'render' AND status = "
       "'ok')");
   ASSERT_TRUE(q.Step());
-  // Every PNG and the five files of each plot.
+  // Every PNG, the two viewer files and the five files of each plot.
   EXPECT_EQ(q.Int64(0), static_cast<int64_t>(want.size() - 1 + 5 * kPlots.size()));
 }
 
