@@ -118,134 +118,177 @@ std::vector<uint8_t> TruthLabels(const std::vector<uint64_t>& keys, const world:
 
 }  // namespace
 
-ViewerDataSizes WriteViewerData(const fs::path& run_dir, const io::Flight& flight,
-                                const LabelSet& labels, const world::World* world,
-                                db::Database& database, const fs::path& dir) {
-  // The map after each iteration, diffed against the one before: one event per changed voxel.
-  RunMapStates states(run_dir, flight);
-  const double resolution = states.tree().getResolution();
+namespace {
+
+// Every voxel the map held occupied after some iteration and its drawn state's changes.
+struct StateEvents {
+  double resolution = 0;
   std::unordered_map<uint64_t, uint32_t> index;  // packed key → voxel
-  std::vector<uint64_t> keys;
+  std::vector<uint64_t> keys;                    // per voxel
+  std::vector<uint32_t> voxel;                   // per event
+  std::vector<uint16_t> iteration;
+  std::vector<uint8_t> state;  // 4 per event
+};
+
+// Adds iteration `it`'s changes: `now` against each voxel's last drawn state.
+void AddChanges(int it, const std::map<uint64_t, DrawnState>& now, StateEvents& e,
+                std::vector<DrawnState>& last) {
+  std::vector<uint8_t> touched(e.keys.size(), 0);
+  std::vector<std::pair<uint32_t, DrawnState>> changed;
+  for (const auto& [key, state] : now) {
+    auto [found, added] = e.index.try_emplace(key, static_cast<uint32_t>(e.keys.size()));
+    if (added) {
+      e.keys.push_back(key);
+      last.emplace_back();
+      touched.push_back(0);
+    }
+    touched[found->second] = 1;
+    if (!(last[found->second] == state)) changed.emplace_back(found->second, state);
+  }
+  for (uint32_t v = 0; v < e.keys.size(); ++v) {
+    if (touched[v] == 0 && last[v].occupied != 0) changed.emplace_back(v, DrawnState{});
+  }
+  std::sort(changed.begin(), changed.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [v, state] : changed) {
+    last[v] = state;
+    e.voxel.push_back(v);
+    e.iteration.push_back(static_cast<uint16_t>(std::clamp(it, 0, 65535)));
+    e.state.insert(e.state.end(), {state.label, state.confidence, state.visits, state.occupied});
+  }
+}
+
+// The map after each iteration from the map-state log, diffed against the one before.
+StateEvents CollectEvents(const fs::path& run_dir, const io::Flight& flight) {
+  RunMapStates states(run_dir, flight);
+  StateEvents e;
+  e.resolution = states.tree().getResolution();
   std::vector<DrawnState> last;
-  std::vector<uint32_t> ev_voxel;
-  std::vector<uint16_t> ev_iteration;
-  std::vector<uint8_t> ev_state;
-  std::vector<uint8_t> touched;
   states.ForEachIteration([&](int iteration, const map::SemanticOcTree& tree) {
-    const std::map<uint64_t, DrawnState> now = OccupiedStates(tree);
-    touched.assign(keys.size(), 0);
-    std::vector<std::pair<uint32_t, DrawnState>> changed;
-    for (const auto& [key, state] : now) {
-      auto [it, added] = index.try_emplace(key, static_cast<uint32_t>(keys.size()));
-      if (added) {
-        keys.push_back(key);
-        last.emplace_back();
-        touched.push_back(0);
-      }
-      touched[it->second] = 1;
-      if (!(last[it->second] == state)) changed.emplace_back(it->second, state);
-    }
-    for (uint32_t v = 0; v < keys.size(); ++v) {
-      if (touched[v] == 0 && last[v].occupied != 0) changed.emplace_back(v, DrawnState{});
-    }
-    std::sort(changed.begin(), changed.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [v, state] : changed) {
-      last[v] = state;
-      ev_voxel.push_back(v);
-      ev_iteration.push_back(static_cast<uint16_t>(std::clamp(iteration, 0, 65535)));
-      ev_state.insert(ev_state.end(), {state.label, state.confidence, state.visits, state.occupied});
-    }
+    AddChanges(iteration, OccupiedStates(tree), e, last);
   });
   states.RequireEnd();
+  return e;
+}
 
-  // The label history of those voxels, in key and update order, with each row's flight frame.
+// The label history of the events' voxels (rows of 8 bytes, schemas/viewer.md) and each voxel's
+// first row.
+struct HistoryRows {
+  std::vector<uint32_t> begin;
+  std::vector<uint8_t> rows;
+  size_t count() const { return rows.size() / 8; }
+};
+
+uint8_t Probability(std::optional<double> x) {
+  return static_cast<uint8_t>(x ? std::lround(std::clamp(*x, 0.0, 1.0) * 254) + 1 : 0);
+}
+uint8_t Label(std::optional<int> c) {
+  return static_cast<uint8_t>(c && *c >= 0 && *c < 255 ? *c + 1 : 0);
+}
+
+HistoryRows CollectHistory(db::Database& database, const io::Flight& flight,
+                           const StateEvents& e) {
   std::unordered_map<std::string, uint32_t> frame_of;
   for (size_t f = 0; f < flight.frames.size(); ++f) {
     frame_of[flight.frames[f].timestamp] = static_cast<uint32_t>(f);
   }
-  std::vector<uint32_t> rows_of(keys.size(), 0);  // rows per voxel, then their starts
+  std::vector<uint32_t> rows_of(e.keys.size(), 0);
   std::vector<std::pair<uint32_t, std::array<uint8_t, 8>>> rows;
   db::ScanVoxelHistory(database, [&](const db::HistoryScanRow& r) {
-    const auto v = index.find(Pack(static_cast<unsigned>(r.update.key.x),
-                                   static_cast<unsigned>(r.update.key.y),
-                                   static_cast<unsigned>(r.update.key.z)));
+    const auto v = e.index.find(Pack(static_cast<unsigned>(r.update.key.x),
+                                     static_cast<unsigned>(r.update.key.y),
+                                     static_cast<unsigned>(r.update.key.z)));
     const auto f = frame_of.find(r.frame);
-    if (v == index.end() || f == frame_of.end()) return;
-    auto byte = [](std::optional<double> x) {
-      return static_cast<uint8_t>(x ? std::lround(std::clamp(*x, 0.0, 1.0) * 254) + 1 : 0);
-    };
-    auto label = [](std::optional<int> c) {
-      return static_cast<uint8_t>(c && *c >= 0 && *c < 255 ? *c + 1 : 0);
-    };
-    std::array<uint8_t, 8> row = {
+    if (v == e.index.end() || f == frame_of.end()) return;
+    rows.emplace_back(v->second, std::array<uint8_t, 8>{
         static_cast<uint8_t>(f->second & 0xff), static_cast<uint8_t>(f->second >> 8),
-        label(r.update.observed_class),         byte(r.update.observed_conf),
-        label(r.update.fused_class),            byte(r.update.fused_conf),
-        static_cast<uint8_t>(std::min(r.update.visits, 255)), byte(r.update.occupancy)};
-    rows.emplace_back(v->second, row);
+        Label(r.update.observed_class), Probability(r.update.observed_conf),
+        Label(r.update.fused_class), Probability(r.update.fused_conf),
+        static_cast<uint8_t>(std::min(r.update.visits, 255)), Probability(r.update.occupancy)});
     ++rows_of[v->second];
   });
   // Rows come in key order; voxels are numbered in first-occupied order: sort by voxel, stably.
   std::stable_sort(rows.begin(), rows.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<uint32_t> history_begin(keys.size() + 1, 0);
-  for (size_t v = 0; v < keys.size(); ++v) history_begin[v + 1] = history_begin[v] + rows_of[v];
-  std::vector<uint8_t> history;
-  history.reserve(8 * rows.size());
-  for (const auto& [v, row] : rows) history.insert(history.end(), row.begin(), row.end());
+  HistoryRows out;
+  out.begin.assign(e.keys.size() + 1, 0);
+  for (size_t v = 0; v < e.keys.size(); ++v) out.begin[v + 1] = out.begin[v] + rows_of[v];
+  out.rows.reserve(8 * rows.size());
+  for (const auto& [v, row] : rows) out.rows.insert(out.rows.end(), row.begin(), row.end());
+  return out;
+}
 
+// "[[label,name,colour],...]" of the label set.
+std::string ClassesJs(const LabelSet& labels) {
+  std::string js = "[";
+  for (const LabelClass& c : labels.classes()) {
+    js += js.size() > 1 ? ",[" : "[";
+    js += std::to_string(c.id + 1);
+    js += ",";
+    js += JsString(c.name);
+    js += ",";
+    js += JsString(Hex(c.color));
+    js += "]";
+  }
+  return js + "]";
+}
+
+std::string MapScript(const StateEvents& e, const io::Flight& flight, const LabelSet& labels,
+                      const world::World* world) {
   std::vector<uint16_t> voxel_keys;
-  for (uint64_t k : keys) {
+  for (uint64_t k : e.keys) {
     voxel_keys.insert(voxel_keys.end(), {static_cast<uint16_t>(k >> 32),
                                          static_cast<uint16_t>((k >> 16) & 0xffff),
                                          static_cast<uint16_t>(k & 0xffff)});
   }
-  std::vector<float> frames;
+  std::vector<float> positions;
   std::vector<uint16_t> frame_iterations;
   for (const io::FlightFrame& f : flight.frames) {
     const Eigen::Vector3d p = f.T_W_C.translation();
-    frames.insert(frames.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                 static_cast<float>(p.z())});
+    positions.insert(positions.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                       static_cast<float>(p.z())});
     frame_iterations.push_back(static_cast<uint16_t>(std::clamp(f.iteration, 0, 65535)));
   }
   // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
-  std::string map_js = "semexpViewer.map({format:\"semexp-viewer/1\",resolution:";
-  map_js += std::to_string(resolution);
-  map_js += ",classes:[";
-  for (const LabelClass& c : labels.classes()) {
-    map_js += c.id == labels.classes().front().id ? "[" : ",[";
-    map_js += std::to_string(c.id + 1);
-    map_js += ",";
-    map_js += JsString(c.name);
-    map_js += ",";
-    map_js += JsString(Hex(c.color));
-    map_js += "]";
-  }
-  map_js += "],unlabelled:";
-  map_js += JsString(Hex(render::kUnlabelledColor));
+  std::string js = "semexpViewer.map({format:\"semexp-viewer/1\",resolution:";
+  js += std::to_string(e.resolution);
+  js += ",classes:";
+  js += ClassesJs(labels);
+  js += ",unlabelled:";
+  js += JsString(Hex(render::kUnlabelledColor));
   const std::pair<const char*, std::string> arrays[] = {
-      {",voxels:", Base64(voxel_keys)},         {",events:{voxel:", Base64(ev_voxel)},
-      {",iteration:", Base64(ev_iteration)},     {",state:", Base64(ev_state)},
-      {"},frames:{position:", Base64(frames)},   {",iteration:", Base64(frame_iterations)}};
+      {",voxels:", Base64(voxel_keys)},        {",events:{voxel:", Base64(e.voxel)},
+      {",iteration:", Base64(e.iteration)},    {",state:", Base64(e.state)},
+      {"},frames:{position:", Base64(positions)}, {",iteration:", Base64(frame_iterations)}};
   for (const auto& [name, data] : arrays) {
-    map_js += name;
-    map_js += data;
+    js += name;
+    js += data;
   }
-  map_js += "}";
+  js += "}";
   if (world != nullptr) {
-    map_js += ",truth:";
-    map_js += Base64(TruthLabels(keys, *world, resolution));
+    js += ",truth:";
+    js += Base64(TruthLabels(e.keys, *world, e.resolution));
   }
-  map_js += "});\n";
+  return js + "});\n";
+}
+
+}  // namespace
+
+ViewerDataSizes WriteViewerData(const fs::path& run_dir, const io::Flight& flight,
+                                const LabelSet& labels, const world::World* world,
+                                db::Database& database, const fs::path& dir) {
+  const StateEvents events = CollectEvents(run_dir, flight);
+  const HistoryRows history = CollectHistory(database, flight, events);
+  const std::string map_js = MapScript(events, flight, labels, world);
   std::string history_js = "semexpViewer.history({begin:";
-  history_js += Base64(history_begin);
+  history_js += Base64(history.begin);
   history_js += ",rows:";
-  history_js += Base64(history);
+  history_js += Base64(history.rows);
   history_js += "});\n";
   WriteFileAtomic(dir / "viewer_map.js", map_js);
   WriteFileAtomic(dir / "viewer_history.js", history_js);
-  return {keys.size(), ev_voxel.size(), rows.size(), map_js.size(), history_js.size()};
+  return {events.keys.size(), events.voxel.size(), history.count(), map_js.size(),
+          history_js.size()};
 }
 
 }  // namespace semexp::stages
