@@ -349,6 +349,8 @@ var semexpViewer = (function () {
     window.addEventListener('resize', function () { layout(); renderAll(); });
     rebuild();
     document.getElementById('status').textContent = 'ready';
+    // Time to the first frame: from the start of navigation to the first map drawn.
+    document.getElementById('load-ms').textContent = Math.round(performance.now()) + ' ms';
     if (hash.pick === 'center') scriptedClick(view.panels[0]);
   }
   // A click as a user would make it: at the canvas centre, else at the nearest point of a grid

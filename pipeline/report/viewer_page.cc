@@ -40,7 +40,8 @@ std::string ViewerIndex(const std::string& title, const std::vector<ViewerRun>& 
        "<label>iteration <input type=\"range\" id=\"iteration\" min=\"0\" max=\"0\" value=\"0\">"
        " <span id=\"iteration-value\"></span></label>\n"
        "<span>voxels drawn: <span id=\"drawn-count\"></span></span>\n"
-       "<span class=\"status\" id=\"status\">loading</span>\n</div>\n"
+       "<span class=\"status\" id=\"status\">loading</span>\n"
+       "<span class=\"status\">first frame: <span id=\"load-ms\"></span></span>\n</div>\n"
        "<div id=\"legend\"></div>\n<div id=\"panels\"></div>\n<div id=\"history\"></div>\n";
   for (const ViewerRun& r : runs) {
     h += "<span hidden data-history=\"" + HtmlEscape(r.id) + "\" data-src=\"" +
