@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <optional>
 
 #include "pipeline/core/error.h"
@@ -33,9 +34,10 @@ double RecordedNumber(const RunData& r, const std::string& option) {
 
 using Value = std::function<std::optional<double>(const RunData&)>;
 
-// One series: `value` of each point's runs, mean and band, against the parameter.
+// One series: `value` of each point's runs, mean and band (clipped to the metric's range
+// [0, `max`]), against the parameter.
 plot::Series SweepSeries(const std::vector<SweepPoint>& points, const std::string& title,
-                         const Value& value) {
+                         const Value& value, double max) {
   plot::Series s;
   s.title = title;
   bool band = true;
@@ -48,8 +50,8 @@ plot::Series SweepSeries(const std::vector<SweepPoint>& points, const std::strin
     const Summary m = Summarize(values);
     s.x.push_back(p.value);
     s.y.push_back(m.mean);
-    s.y_low.push_back(m.mean - m.half_width);
-    s.y_high.push_back(m.mean + m.half_width);
+    s.y_low.push_back(std::max(0.0, m.mean - m.half_width));
+    s.y_high.push_back(std::min(max, m.mean + m.half_width));
     band = band && m.n > 1;
   }
   if (!band) {
@@ -112,17 +114,22 @@ std::vector<FigureRef> WriteSweepFigures(const std::filesystem::path& dir,
   std::vector<FigureRef> out;
   plot::Plot coverage = make("coverage", "final coverage (%)");
   coverage.title = "Coverage vs " + label;
-  coverage.series.push_back(SweepSeries(points, "coverage", FinalCoverage));
+  coverage.series.push_back(SweepSeries(points, "coverage", FinalCoverage, 100));
   plot::Plot objects = make("objects", "objects");
   objects.title = "Detected and sufficiently labelled objects vs " + label;
+  const size_t world_objects = points.front().group->runs.front()->objects.size();
+  const double objects_of = world_objects > 0 ? static_cast<double>(world_objects)
+                                              : std::numeric_limits<double>::infinity();
   objects.series.push_back(SweepSeries(
-      points, "detected", [](const RunData& r) -> std::optional<double> { return r.detected(); }));
-  objects.series.push_back(
-      SweepSeries(points, "sufficiently labelled",
-                  [](const RunData& r) -> std::optional<double> { return r.sufficiently_labelled(); }));
+      points, "detected", [](const RunData& r) -> std::optional<double> { return r.detected(); },
+      objects_of));
+  objects.series.push_back(SweepSeries(
+      points, "sufficiently labelled",
+      [](const RunData& r) -> std::optional<double> { return r.sufficiently_labelled(); },
+      objects_of));
   plot::Plot labels = make("labels", "label accuracy (%)");
   labels.title = "Label accuracy vs " + label;
-  labels.series.push_back(SweepSeries(points, "label accuracy", LabelAccuracy));
+  labels.series.push_back(SweepSeries(points, "label accuracy", LabelAccuracy, 100));
   for (plot::Plot* p : {&coverage, &objects, &labels}) {
     if (p->series.front().x.empty()) continue;
     plot::WritePlot(dir, *p);
