@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -96,9 +97,8 @@ plot::Plot SufficiencyPlot(const std::vector<Group>& groups, bool over_confidenc
   const auto& visits = metrics::kSufficiencyVisits;
   const size_t n = over_confidence ? confidences.size() : visits.size();
   for (const Group& g : groups) {
-    plot::Series s;
-    s.title = GroupLabel(g);
-    s.dashed = !g.runs.front()->PaperSetup();
+    std::vector<double> x;
+    std::vector<Summary> y;
     for (size_t i = 0; i < n; ++i) {
       std::vector<double> values;
       for (const RunData* r : g.runs) {
@@ -107,24 +107,17 @@ plot::Plot SufficiencyPlot(const std::vector<Group>& groups, bool over_confidenc
         if (v) values.push_back(*v);
       }
       if (values.size() != g.runs.size()) {
-        s.x.clear();  // a run without the grid: no curve for this configuration
+        x.clear();  // a run without the grid: no curve for this configuration
         break;
       }
-      const Summary m = Summarize(values);
-      s.x.push_back(over_confidence ? confidences[i] : static_cast<double>(visits[i]));
-      s.y.push_back(m.mean);
-      if (g.runs.size() > 1) {
-        s.y_low.push_back(std::max(0.0, m.mean - m.half_width));
-        s.y_high.push_back(m.mean + m.half_width);
-      }
+      x.push_back(over_confidence ? confidences[i] : static_cast<double>(visits[i]));
+      y.push_back(Summarize(values));
     }
-    if (!s.x.empty()) {
-      if (s.y_low.size() != s.x.size()) {
-        s.y_low.clear();
-        s.y_high.clear();
-      }
-      p.series.push_back(std::move(s));
-    }
+    if (x.empty()) continue;
+    plot::Series s =
+        SummarySeries(GroupLabel(g), x, y, std::numeric_limits<double>::infinity());
+    s.dashed = !g.runs.front()->PaperSetup();
+    p.series.push_back(std::move(s));
   }
   return p;
 }

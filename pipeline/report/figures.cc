@@ -53,6 +53,25 @@ double CoveragePercent(const RunData& run, size_t index, const void* /*arg*/) {
 
 std::string GroupLabel(const Group& group) { return group.label; }
 
+plot::Series SummarySeries(const std::string& title, const std::vector<double>& x,
+                           const std::vector<Summary>& y, double y_max) {
+  plot::Series s;
+  s.title = title;
+  s.x = x;
+  bool band = !y.empty();
+  for (const Summary& m : y) {
+    s.y.push_back(m.mean);
+    s.y_low.push_back(std::max(0.0, m.mean - m.half_width));
+    s.y_high.push_back(std::min(y_max, m.mean + m.half_width));
+    band = band && m.n > 1;
+  }
+  if (!band) {
+    s.y_low.clear();
+    s.y_high.clear();
+  }
+  return s;
+}
+
 MeanSeries MeanOverRuns(const Group& group,
                         double (*value)(const RunData& run, size_t index, const void* arg),
                         const void* arg) {

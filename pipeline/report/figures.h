@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/plot/plot.h"
 #include "pipeline/report/run_data.h"
+#include "pipeline/report/stats.h"
 
 namespace semexp::report {
 
@@ -34,6 +36,11 @@ MeanSeries MeanOverRuns(const Group& group,
 std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
                                               const std::vector<Group>& groups,
                                               const std::vector<std::string>& classes);
+
+// A curve of means against `x`, with the 95 % band (clipped to [0, y_max]) when every point
+// has several values.
+plot::Series SummarySeries(const std::string& title, const std::vector<double>& x,
+                           const std::vector<Summary>& y, double y_max);
 
 // The label of a group in legends and tables: "svoi", "svoi (seed code)", "svoi (bayes)".
 std::string GroupLabel(const Group& group);

@@ -1,7 +1,6 @@
 #include "pipeline/report/sweep_figures.h"
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 #include <optional>
 
@@ -14,10 +13,11 @@
 namespace semexp::report {
 namespace {
 
-double RecordedNumber(const RunData& r, const std::string& option) {
-  const Settings settings = RecordedSettings(r);
+// The group's recorded `option` as a number (its runs agree: GroupSettings).
+double RecordedNumber(const Group& g, const std::string& option) {
+  const Settings settings = GroupSettings(g);
   const auto it = settings.find(option);
-  const std::string db_file = (r.dir / "run.db").string();
+  const std::string db_file = (g.runs.front()->dir / "run.db").string();
   Require(it != settings.end(), db_file, option,
           "not recorded (--sweep takes STAGE.OPTION of explore or metrics, e.g. explore.alpha)");
   size_t used = 0;
@@ -32,42 +32,22 @@ double RecordedNumber(const RunData& r, const std::string& option) {
   return value;
 }
 
-using Value = std::function<std::optional<double>(const RunData&)>;
-
-// One series: `value` of each point's runs, mean and band (clipped to the metric's range
-// [0, `max`]), against the parameter.
+// One of kVariantMetrics of each point's runs, mean and band (clipped to [0, `max`]), against
+// the parameter.
 plot::Series SweepSeries(const std::vector<SweepPoint>& points, const std::string& title,
-                         const Value& value, double max) {
-  plot::Series s;
-  s.title = title;
-  bool band = true;
+                         const std::string& metric, double max) {
+  std::vector<double> x;
+  std::vector<Summary> y;
   for (const SweepPoint& p : points) {
     std::vector<double> values;
     for (const RunData* r : p.group->runs) {
-      if (const std::optional<double> v = value(*r)) values.push_back(*v);
+      if (const std::optional<double> v = MetricOf(*r, metric)) values.push_back(*v);
     }
     if (values.empty()) continue;
-    const Summary m = Summarize(values);
-    s.x.push_back(p.value);
-    s.y.push_back(m.mean);
-    s.y_low.push_back(std::max(0.0, m.mean - m.half_width));
-    s.y_high.push_back(std::min(max, m.mean + m.half_width));
-    band = band && m.n > 1;
+    x.push_back(p.value);
+    y.push_back(Summarize(values));
   }
-  if (!band) {
-    s.y_low.clear();
-    s.y_high.clear();
-  }
-  return s;
-}
-
-std::optional<double> FinalCoverage(const RunData& r) {
-  if (r.iterations.empty()) return std::nullopt;
-  return CoveragePercent(r, r.iterations.size() - 1, nullptr);
-}
-std::optional<double> LabelAccuracy(const RunData& r) {
-  if (r.iterations.empty() || !r.iterations.back().label_accuracy) return std::nullopt;
-  return 100 * *r.iterations.back().label_accuracy;
+  return SummarySeries(title, x, y, max);
 }
 
 // "alpha" of "explore.alpha", as a file-name part.
@@ -81,14 +61,7 @@ std::string OptionStem(const std::string& option) {
 
 std::vector<SweepPoint> SweepPoints(const std::vector<Group>& groups, const std::string& option) {
   std::vector<SweepPoint> points;
-  for (const Group& g : groups) {
-    const double value = RecordedNumber(*g.runs.front(), option);
-    for (const RunData* r : g.runs) {
-      Require(RecordedNumber(*r, option) == value, (r->dir / "run.db").string(), option,
-              "differs from the other runs of configuration '" + g.label + "'");
-    }
-    points.push_back({value, &g});
-  }
+  for (const Group& g : groups) points.push_back({RecordedNumber(g, option), &g});
   std::stable_sort(points.begin(), points.end(),
                    [](const SweepPoint& a, const SweepPoint& b) { return a.value < b.value; });
   return points;
@@ -114,22 +87,18 @@ std::vector<FigureRef> WriteSweepFigures(const std::filesystem::path& dir,
   std::vector<FigureRef> out;
   plot::Plot coverage = make("coverage", "final coverage (%)");
   coverage.title = "Coverage vs " + label;
-  coverage.series.push_back(SweepSeries(points, "coverage", FinalCoverage, 100));
+  coverage.series.push_back(SweepSeries(points, "coverage", "coverage_percent", 100));
   plot::Plot objects = make("objects", "objects");
   objects.title = "Detected and sufficiently labelled objects vs " + label;
   const size_t world_objects = points.front().group->runs.front()->objects.size();
   const double objects_of = world_objects > 0 ? static_cast<double>(world_objects)
                                               : std::numeric_limits<double>::infinity();
-  objects.series.push_back(SweepSeries(
-      points, "detected", [](const RunData& r) -> std::optional<double> { return r.detected(); },
-      objects_of));
-  objects.series.push_back(SweepSeries(
-      points, "sufficiently labelled",
-      [](const RunData& r) -> std::optional<double> { return r.sufficiently_labelled(); },
-      objects_of));
+  objects.series.push_back(SweepSeries(points, "detected", "detected_objects", objects_of));
+  objects.series.push_back(
+      SweepSeries(points, "sufficiently labelled", "sufficiently_labelled", objects_of));
   plot::Plot labels = make("labels", "label accuracy (%)");
   labels.title = "Label accuracy vs " + label;
-  labels.series.push_back(SweepSeries(points, "label accuracy", LabelAccuracy, 100));
+  labels.series.push_back(SweepSeries(points, "label accuracy", "label_accuracy_percent", 100));
   for (plot::Plot* p : {&coverage, &objects, &labels}) {
     if (p->series.front().x.empty()) continue;
     plot::WritePlot(dir, *p);
@@ -184,24 +153,12 @@ std::vector<FigureRef> WriteDetectionFigure(const std::filesystem::path& dir,
   p.ymin = 0;
   p.key = "bottom left";
   bool several = false;
+  std::vector<double> x;
+  for (int t = 1; t <= kDetectionThresholds; ++t) x.push_back(t);
   for (const DetectionRow& row : rows) {
-    plot::Series s;
-    s.title = row.label;
-    for (size_t t = 0; t < row.detected.size(); ++t) {
-      const Summary& m = row.detected[t];
-      s.x.push_back(static_cast<double>(t + 1));
-      s.y.push_back(m.mean);
-      if (m.n > 1) {
-        s.y_low.push_back(std::max(0.0, m.mean - m.half_width));
-        s.y_high.push_back(m.mean + m.half_width);
-        several = true;
-      }
-    }
-    if (s.y_low.size() != s.x.size()) {
-      s.y_low.clear();
-      s.y_high.clear();
-    }
-    p.series.push_back(std::move(s));
+    p.series.push_back(
+        SummarySeries(row.label, x, row.detected, std::numeric_limits<double>::infinity()));
+    several = several || !p.series.back().y_low.empty();
   }
   plot::WritePlot(dir, p);
   return {{"Sensitivity", p.name,

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <set>
 
@@ -27,24 +28,29 @@ std::optional<double> FinalOf(const RunData& r, std::optional<double> db::Iterat
   return scale * *(r.iterations.back().*f);
 }
 
-const std::vector<Value>& MetricValues() {
-  static const std::vector<Value> kValues = {
-      [](const RunData& r) -> std::optional<double> {
-        if (r.iterations.empty()) return std::nullopt;
-        return CoveragePercent(r, r.iterations.size() - 1, nullptr);
-      },
-      [](const RunData& r) -> std::optional<double> { return r.detected(); },
-      [](const RunData& r) -> std::optional<double> { return r.sufficiently_labelled(); },
-      [](const RunData& r) { return FinalOf(r, &db::IterationMetricsRow::label_accuracy, 100); },
-      [](const RunData& r) { return FinalOf(r, &db::IterationMetricsRow::ece, 1); },
-      [](const RunData& r) -> std::optional<double> {
-        if (!r.flips.available || r.flips.voxels == 0) return std::nullopt;
-        return static_cast<double>(r.flips.flips) / static_cast<double>(r.flips.voxels);
-      }};
+// kVariantMetrics' values of a run, by name.
+const std::map<std::string, Value>& MetricValues() {
+  static const std::map<std::string, Value> kValues = {
+      {"coverage_percent",
+       [](const RunData& r) -> std::optional<double> {
+         if (r.iterations.empty()) return std::nullopt;
+         return CoveragePercent(r, r.iterations.size() - 1, nullptr);
+       }},
+      {"detected_objects", [](const RunData& r) -> std::optional<double> { return r.detected(); }},
+      {"sufficiently_labelled",
+       [](const RunData& r) -> std::optional<double> { return r.sufficiently_labelled(); }},
+      {"label_accuracy_percent",
+       [](const RunData& r) { return FinalOf(r, &db::IterationMetricsRow::label_accuracy, 100); }},
+      {"ece", [](const RunData& r) { return FinalOf(r, &db::IterationMetricsRow::ece, 1); }},
+      {"flips_per_voxel", [](const RunData& r) -> std::optional<double> {
+         if (!r.flips.available || r.flips.voxels == 0) return std::nullopt;
+         return static_cast<double>(r.flips.flips) / static_cast<double>(r.flips.voxels);
+       }}};
   return kValues;
 }
 
-// The settings all runs of `g` share; throws when they differ.
+}  // namespace
+
 Settings GroupSettings(const Group& g) {
   const Settings first = RecordedSettings(*g.runs.front());
   for (const RunData* r : g.runs) {
@@ -59,6 +65,8 @@ Settings GroupSettings(const Group& g) {
   }
   return first;
 }
+
+namespace {
 
 std::vector<OptionChange> Changes(const Settings& variant, const Settings& baseline) {
   std::vector<OptionChange> out;
@@ -117,6 +125,10 @@ const std::vector<std::string> kVariantMetrics = {
     "coverage_percent", "detected_objects", "sufficiently_labelled",
     "label_accuracy_percent", "ece", "flips_per_voxel"};
 
+std::optional<double> MetricOf(const RunData& run, const std::string& metric) {
+  return MetricValues().at(metric)(run);
+}
+
 Settings RecordedSettings(const RunData& run) {
   Settings out;
   for (const StageRow& stage : run.stages) {
@@ -163,8 +175,8 @@ std::vector<Variant> FindVariants(const std::vector<Group>& groups, const std::s
     v.baseline = groups[*best].label;
     v.changes = std::move(best_changes);
     v.paired_seeds = PairedSeeds(groups[i], groups[*best]);
-    for (size_t m = 0; m < kVariantMetrics.size(); ++m) {
-      v.metrics.push_back(Compare(kVariantMetrics[m], MetricValues()[m], groups[i], groups[*best]));
+    for (const std::string& metric : kVariantMetrics) {
+      v.metrics.push_back(Compare(metric, MetricValues().at(metric), groups[i], groups[*best]));
     }
     out.push_back(std::move(v));
   }

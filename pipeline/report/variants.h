@@ -7,6 +7,7 @@
 // directory, name, seed, threads, progress) and the utility, whose comparisons are Table 4's.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ namespace semexp::report {
 // "explore.carve-range" → "3": the run's recorded options that set the experiment up.
 using Settings = std::map<std::string, std::string>;
 Settings RecordedSettings(const RunData& run);
+
+// The settings every run of `g` recorded. Throws Error naming a run's run.db and the option when
+// the runs of one configuration recorded different settings.
+Settings GroupSettings(const Group& g);
 
 struct OptionChange {
   std::string option;    // "explore.carve-range"
@@ -46,6 +51,8 @@ struct Variant {
 // The metrics a variant table compares (final map): coverage of the paper's box (%), detected
 // and sufficiently labelled objects, label accuracy (%), ECE and label flips per voxel.
 extern const std::vector<std::string> kVariantMetrics;
+// One of kVariantMetrics of a run's final map; nullopt when the run did not measure it.
+std::optional<double> MetricOf(const RunData& run, const std::string& metric);
 
 // Each group's variant against its baseline: `baseline` when given (a group label), else the
 // earliest group that differs from it in the fewest compared options (at most kMaxChanges;
