@@ -1,5 +1,8 @@
 #include "pipeline/core/labels.h"
 
+#include <array>
+#include <cstdio>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -80,6 +83,12 @@ std::optional<int> LabelSet::Find(const std::string& name) const {
   auto it = by_name_.find(name);
   if (it == by_name_.end()) return std::nullopt;
   return it->second;
+}
+
+std::string RgbHex(const Rgb& c) {
+  std::array<char, 8> s{};
+  std::snprintf(s.data(), s.size(), "#%02x%02x%02x", c[0], c[1], c[2]);
+  return s.data();
 }
 
 }  // namespace semexp

@@ -11,6 +11,9 @@ namespace semexp {
 
 using Rgb = std::array<uint8_t, 3>;
 
+// "#rrggbb" (lower-case hex), as HTML, gnuplot and three.js take colours.
+std::string RgbHex(const Rgb& c);
+
 // One class of a label set: id is the model output index (ADE20K: 0..149); label images store
 // id + 1 so that 0 means "none".
 struct LabelClass {

@@ -81,8 +81,8 @@ void ReadMetrics(db::Database& db, const std::string& db_file, RunData& run) {
   Require(!run.iterations.empty(), db_file, "iteration_metrics",
           "empty (run semexp-metrics first)");
 
-  const LabelSet labels =
-      LabelSet::LoadNamed(io::ReadFlight(io::RunLayout(run.dir).flight()).label_set);
+  run.label_set = io::ReadFlight(io::RunLayout(run.dir).flight()).label_set;
+  const LabelSet labels = LabelSet::LoadNamed(run.label_set);
   ReadFlips(db, labels, run);
   run.calibration = db::ReadCalibration(db);
   run.sufficiency = db::ReadSufficiency(db);

@@ -68,6 +68,7 @@ struct RunData {
   std::vector<std::string> interest;  // SVOI interest classes (empty = all)
   int64_t seed = 0;
   std::string fusion;                    // fuse --fusion
+  std::string label_set;                 // the flight's label set (flight.yaml)
   std::string world_name;                // the world's name ("" without a world)
   std::string world_sha256;              // sha256 of RUN/world.json ("" without one)
   std::string coverage_box_name;         // the world's coverage_box name ("" without one)

@@ -45,12 +45,6 @@ Rgb ParseHex(const std::string& hex) {
   return c;
 }
 
-std::string Hex(const Rgb& c) {
-  std::array<char, 8> s{};
-  std::snprintf(s.data(), s.size(), "#%02x%02x%02x", c[0], c[1], c[2]);
-  return s.data();
-}
-
 bool Distinct(const Rgb& c, const std::vector<Rgb>& chosen) {
   return std::all_of(chosen.begin(), chosen.end(),
                      [&](const Rgb& o) { return Distance(c, o) >= kMinDistance; });
@@ -176,7 +170,7 @@ std::vector<std::string> ClassColors(const std::vector<Rgb>& wanted) {
       next = pick + 1;
     }
     chosen.push_back(c);
-    colors.push_back(Hex(c));
+    colors.push_back(RgbHex(c));
   }
   return colors;
 }

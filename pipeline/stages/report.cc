@@ -1,7 +1,6 @@
 #include "pipeline/stages/report.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <map>
 #include <set>
 
@@ -13,7 +12,6 @@
 #include "pipeline/core/paths.h"
 #include "pipeline/core/progress.h"
 #include "pipeline/core/labels.h"
-#include "pipeline/io/flight.h"
 #include "pipeline/io/run_layout.h"
 #include "pipeline/render/scene.h"
 #include "pipeline/report/calibration_figures.h"
@@ -79,27 +77,18 @@ std::string MapFileName(const RunData& r) {
 // the map figures draw them in; unlabelled voxels last.
 std::vector<std::pair<std::string, std::string>> MapLegend(const std::vector<const RunData*>& runs) {
   std::set<std::string> shown;
-  std::string label_set;
   for (const RunData* r : runs) {
-    if (label_set.empty() && fs::is_directory(io::RunLayout(r->dir).flight())) {
-      label_set = io::ReadFlight(io::RunLayout(r->dir).flight()).label_set;
-    }
     for (const auto& [name, voxels] : r->class_voxels) {
       if (!voxels.empty() && voxels.back() > 0) shown.insert(name);
     }
   }
   std::vector<std::pair<std::string, std::string>> legend;
-  if (label_set.empty()) return legend;
-  auto hex = [](const Rgb& c) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
-    return std::string(buf);
-  };
-  const LabelSet labels = LabelSet::LoadNamed(label_set);
+  if (runs.empty()) return legend;
+  const LabelSet labels = LabelSet::LoadNamed(runs.front()->label_set);
   for (const LabelClass& c : labels.classes()) {
-    if (shown.count(c.name) != 0) legend.emplace_back(c.name, hex(c.color));
+    if (shown.count(c.name) != 0) legend.emplace_back(c.name, RgbHex(c.color));
   }
-  if (!legend.empty()) legend.emplace_back("unlabelled", hex(render::kUnlabelledColor));
+  if (!legend.empty()) legend.emplace_back("unlabelled", RgbHex(render::kUnlabelledColor));
   return legend;
 }
 
@@ -108,12 +97,14 @@ std::vector<std::pair<std::string, std::string>> MapLegend(const std::vector<con
 std::vector<ViewerRun> StageViewer(const std::vector<const RunData*>& runs,
                                    const std::string& title, const fs::path& report_dir) {
   std::vector<ViewerRun> out;
+  std::vector<fs::path> figures;  // each entry's RUN/figures
   for (const RunData* r : runs) {
-    const fs::path figures = io::RunLayout(r->dir).figures().dir();
-    if (!fs::is_regular_file(figures / "viewer_map.js")) continue;
+    const fs::path dir = io::RunLayout(r->dir).figures().dir();
+    if (!fs::is_regular_file(dir / "viewer_map.js")) continue;
     const std::string id = r->Slug() + "_seed" + std::to_string(r->seed);
     out.push_back({id, r->Label() + ", seed " + std::to_string(r->seed), "data/" + id + "_map.js",
                    "data/" + id + "_history.js"});
+    figures.push_back(dir);
   }
   if (out.empty()) {
     fs::remove_all(report_dir / "viewer");
@@ -129,13 +120,9 @@ std::vector<ViewerRun> StageViewer(const std::vector<const RunData*>& runs,
   }
   fs::copy_file(DataDir() / "viewer" / "viewer.js", viewer.path() / "viewer.js");
   fs::create_directories(viewer.path() / "data");
-  size_t i = 0;
-  for (const RunData* r : runs) {
-    const fs::path figures = io::RunLayout(r->dir).figures().dir();
-    if (!fs::is_regular_file(figures / "viewer_map.js")) continue;
-    fs::copy_file(figures / "viewer_map.js", viewer.path() / out[i].map);
-    fs::copy_file(figures / "viewer_history.js", viewer.path() / out[i].history);
-    ++i;
+  for (size_t i = 0; i < out.size(); ++i) {
+    fs::copy_file(figures[i] / "viewer_map.js", viewer.path() / out[i].map);
+    fs::copy_file(figures[i] / "viewer_history.js", viewer.path() / out[i].history);
   }
   WriteFileAtomic(viewer.path() / "index.html", ViewerIndex(title, out));
   viewer.Commit();

@@ -74,12 +74,6 @@ std::string Base64(const std::vector<T>& v) {
   return out;
 }
 
-std::string Hex(const Rgb& c) {
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
-  return buf;
-}
-
 std::string JsString(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -227,7 +221,7 @@ std::string ClassesJs(const LabelSet& labels) {
     js += ",";
     js += JsString(c.name);
     js += ",";
-    js += JsString(Hex(c.color));
+    js += JsString(RgbHex(c.color));
     js += "]";
   }
   return js + "]";
@@ -255,7 +249,7 @@ std::string MapScript(const StateEvents& e, const io::Flight& flight, const Labe
   js += ",classes:";
   js += ClassesJs(labels);
   js += ",unlabelled:";
-  js += JsString(Hex(render::kUnlabelledColor));
+  js += JsString(RgbHex(render::kUnlabelledColor));
   const std::pair<const char*, std::string> arrays[] = {
       {",voxels:", Base64(voxel_keys)},        {",events:{voxel:", Base64(e.voxel)},
       {",iteration:", Base64(e.iteration)},    {",state:", Base64(e.state)},
