@@ -1,7 +1,7 @@
 # Per-frame semantic segmentation: the synthetic noise model and the onnx backend (OpenCV stays
 # inside the .cc files). The images on disk are pipeline/io's.
 add_library(semexp_segmentation STATIC
-  frame_segmentation.cc noise_model.cc onnx_backend.cc synthetic.cc topk.cc)
+  noise_model.cc onnx_backend.cc synthetic.cc topk.cc)
 target_link_libraries(semexp_segmentation
   PUBLIC semexp_core
   PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_dnn)

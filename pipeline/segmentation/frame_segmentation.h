@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "pipeline/core/image.h"
@@ -19,8 +20,16 @@ struct FrameSegmentation {
   ImageU16 topk_prob;   // kTopK channels, likewise
 };
 
-// value × 65535, rounded and clamped: the stored form of a confidence or probability.
-uint16_t EncodeUnit(float value);
+// value × 65535, rounded half away from zero and clamped: the stored form of a confidence or
+// probability. Inline, once per pixel and rank: the product of a float and 65535 is exact in
+// double and its fraction x - trunc(x) is exact too, so this is std::lround without the call.
+inline uint16_t EncodeUnit(float value) {
+  if (!std::isfinite(value) || value <= 0) return 0;
+  if (value >= 1) return 65535;
+  const double scaled = static_cast<double>(value) * 65535.0;
+  const auto whole = static_cast<uint32_t>(scaled);
+  return static_cast<uint16_t>(whole + (scaled - whole >= 0.5 ? 1U : 0U));
+}
 inline float DecodeUnit(uint16_t stored) { return static_cast<float>(stored) / 65535.0F; }
 
 }  // namespace semexp::segmentation

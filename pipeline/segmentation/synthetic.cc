@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -71,12 +72,12 @@ Eigen::Vector3d Tangent(const FrameGeometry& g, int x, int y, int dx, int dy) {
   return Eigen::Vector3d::Zero();
 }
 
-// cos of the angle between the viewing ray and the surface normal estimated from the depth;
-// 1 (head-on) where no normal can be estimated.
-double CosIncidence(const FrameGeometry& g, int x, int y) {
+// cos of the angle between the viewing ray (length `range`) and the surface normal estimated from
+// the depth; 1 (head-on) where no normal can be estimated.
+double CosIncidence(const FrameGeometry& g, int x, int y, double range) {
   const Eigen::Vector3d n = Tangent(g, x, y, 1, 0).cross(Tangent(g, x, y, 0, 1));
   const Eigen::Vector3d& ray = g.points_C[g.Index(x, y)];
-  const double norms = n.norm() * ray.norm();
+  const double norms = n.norm() * range;
   if (norms <= 0) return 1.0;
   return std::min(1.0, std::abs(n.dot(ray)) / norms);
 }
@@ -98,70 +99,131 @@ cv::Mat BoundaryDistance(const FrameGeometry& g) {
   return dist;
 }
 
-// Smooth noise: uniform values on a coarse grid, bilinear in between.
+// Smooth noise: uniform values on a coarse grid, bilinear in between. Each column's and row's grid
+// cell and fraction are computed once per frame, not once per pixel.
 class NoiseField {
  public:
   NoiseField(int width, int height, double cell, double amplitude, std::mt19937_64& rng)
       : cell_(std::max(1.0, cell)),
         nx_(static_cast<int>((width - 1) / cell_) + 2),
-        ny_(static_cast<int>((height - 1) / cell_) + 2) {
+        ny_(static_cast<int>((height - 1) / cell_) + 2),
+        columns_(Axis(width, nx_)),
+        rows_(Axis(height, ny_)) {
     values_.resize(static_cast<size_t>(nx_) * ny_);
     for (double& v : values_) v = (2 * Uniform(rng) - 1) * amplitude;
   }
 
   double At(int x, int y) const {
-    const double fx = x / cell_;
-    const double fy = y / cell_;
-    const int ix = std::min(static_cast<int>(fx), nx_ - 2);
-    const int iy = std::min(static_cast<int>(fy), ny_ - 2);
-    const double tx = fx - ix;
-    const double ty = fy - iy;
+    const auto [ix, tx] = columns_[static_cast<size_t>(x)];
+    const auto [iy, ty] = rows_[static_cast<size_t>(y)];
     const double top = (1 - tx) * V(ix, iy) + tx * V(ix + 1, iy);
     const double bottom = (1 - tx) * V(ix, iy + 1) + tx * V(ix + 1, iy + 1);
     return (1 - ty) * top + ty * bottom;
   }
 
  private:
+  struct Sample {
+    int index;        // grid point at or before the pixel
+    double fraction;  // the pixel's position between it and the next
+  };
+  std::vector<Sample> Axis(int pixels, int points) const {
+    std::vector<Sample> axis(static_cast<size_t>(pixels));
+    for (int p = 0; p < pixels; ++p) {
+      const double f = p / cell_;
+      const int i = std::min(static_cast<int>(f), points - 2);
+      axis[static_cast<size_t>(p)] = {i, f - i};
+    }
+    return axis;
+  }
   double V(int ix, int iy) const { return values_[static_cast<size_t>(iy) * nx_ + ix]; }
 
   double cell_;
   int nx_;
   int ny_;
+  std::vector<Sample> columns_;
+  std::vector<Sample> rows_;
   std::vector<double> values_;
 };
 
-// Connected components (4-neighbours, same class) cut by a grid of `cell` pixels (0 = no grid),
-// numbered in raster order of their first pixel. Pixels without class get -1.
-std::vector<int> Regions(const FrameGeometry& g, double cell, int* count) {
-  std::vector<int> region(g.cls.size(), -1);
-  auto cell_of = [&](int x, int y) {
-    if (cell <= 0) return 0;
-    return static_cast<int>(y / cell) * 100000 + static_cast<int>(x / cell);
-  };
-  std::vector<std::pair<int, int>> stack;
-  *count = 0;
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const size_t start = g.Index(x, y);
-      if (g.cls[start] < 0 || region[start] >= 0) continue;
-      const int id = (*count)++;
-      const int c = g.cls[start];
-      const int home = cell_of(x, y);
-      region[start] = id;
-      stack.assign(1, {x, y});
-      while (!stack.empty()) {
-        const auto [px, py] = stack.back();
-        stack.pop_back();
-        for (const auto& [qx, qy] : {std::pair{px + 1, py}, std::pair{px - 1, py},
-                                     std::pair{px, py + 1}, std::pair{px, py - 1}}) {
-          if (!g.Same(qx, qy, c) || cell_of(qx, qy) != home) continue;
-          const size_t q = g.Index(qx, qy);
-          if (region[q] >= 0) continue;
-          region[q] = id;
-          stack.emplace_back(qx, qy);
-        }
-      }
+// f_boundary(b) = 1 - drop · exp(-b / width) for distances b of one frame's distance transform,
+// which takes few distinct values (exact Euclidean pixel distances): a direct-mapped cache by the
+// float's bits returns the value computed the first time, bit for bit.
+class BoundaryFactor {
+ public:
+  BoundaryFactor(double drop, double width) : drop_(drop), width_(width) {
+    keys_.fill(kEmpty);
+  }
+
+  double operator()(float b) {
+    uint32_t bits = 0;
+    std::memcpy(&bits, &b, sizeof bits);
+    const size_t slot = (bits * 2654435761U) >> (32 - kBits);
+    if (keys_[slot] != bits) {
+      keys_[slot] = bits;
+      values_[slot] = 1 - drop_ * std::exp(-static_cast<double>(b) / width_);
     }
+    return values_[slot];
+  }
+
+ private:
+  static constexpr int kBits = 12;
+  static constexpr uint32_t kEmpty = 0xFFFFFFFFU;  // a NaN: no distance has these bits
+  double drop_;
+  double width_;
+  std::array<uint32_t, size_t{1} << kBits> keys_{};
+  std::array<double, size_t{1} << kBits> values_{};
+};
+
+// Connected components (4-neighbours, same class) cut by a grid of `cell` pixels (0 = no grid),
+// numbered in raster order of their first pixel. Pixels without class get -1. Two passes: each
+// pixel is joined to its left and upper neighbours (union-find over pixel indices, the smaller
+// index the root), then components are numbered as the raster scan first meets them.
+std::vector<int> Regions(const FrameGeometry& g, double cell, int* count) {
+  // The grid cell of each column and row, computed once.
+  auto cells = [cell](int pixels, int scale) {
+    std::vector<int> of(static_cast<size_t>(pixels), 0);
+    if (cell <= 0) return of;
+    for (int p = 0; p < pixels; ++p) of[static_cast<size_t>(p)] = static_cast<int>(p / cell) * scale;
+    return of;
+  };
+  const std::vector<int> column_cell = cells(g.width, 1);
+  const std::vector<int> row_cell = cells(g.height, 100000);
+  std::vector<int> parent(g.cls.size(), -1);
+  auto root = [&parent](int i) {
+    while (parent[static_cast<size_t>(i)] != i) {
+      const int up = parent[static_cast<size_t>(i)];
+      parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(up)];  // path halving
+      i = up;
+    }
+    return i;
+  };
+  auto join = [&](int a, int b) {
+    const int ra = root(a);
+    const int rb = root(b);
+    if (ra < rb) parent[static_cast<size_t>(rb)] = ra;
+    if (rb < ra) parent[static_cast<size_t>(ra)] = rb;
+  };
+  for (int y = 0; y < g.height; ++y) {
+    const int row = row_cell[static_cast<size_t>(y)];
+    const bool same_row_cell_above = y > 0 && row_cell[static_cast<size_t>(y - 1)] == row;
+    for (int x = 0; x < g.width; ++x) {
+      const auto i = static_cast<int>(g.Index(x, y));
+      const int c = g.cls[static_cast<size_t>(i)];
+      if (c < 0) continue;
+      parent[static_cast<size_t>(i)] = i;
+      if (x > 0 && g.cls[static_cast<size_t>(i - 1)] == c &&
+          column_cell[static_cast<size_t>(x - 1)] == column_cell[static_cast<size_t>(x)]) {
+        join(i - 1, i);
+      }
+      if (same_row_cell_above && g.cls[static_cast<size_t>(i - g.width)] == c) join(i - g.width, i);
+    }
+  }
+  std::vector<int> region(g.cls.size(), -1);
+  *count = 0;
+  for (size_t i = 0; i < region.size(); ++i) {
+    if (parent[i] < 0) continue;
+    const auto r = static_cast<size_t>(root(static_cast<int>(i)));
+    region[i] = r == i ? (*count)++ : region[r];  // a root is its component's first pixel
   }
   return region;
 }
@@ -225,26 +287,29 @@ uint64_t FrameSeed(uint64_t seed, std::string_view timestamp) {
 
 FrameSegmentation SegmentSynthetic(const NoiseModel& m, const PinholeCamera& camera,
                                    const ImageU8& labels_gt, const ImageU16& depth,
-                                   uint64_t frame_seed) {
+                                   uint64_t frame_seed, bool with_topk) {
   std::mt19937_64 rng(frame_seed);
   const FrameGeometry g = Backproject(camera, labels_gt, depth);
   const double px = g.width / m.reference_width;  // this image's pixels per reference pixel
   const cv::Mat boundary = BoundaryDistance(g);
   const NoiseField noise(g.width, g.height, m.noise_cell_px * px, m.noise_amplitude, rng);
 
+  BoundaryFactor f_boundary(m.boundary_drop, m.boundary_width_px * px);
   std::vector<double> conf(g.cls.size(), 0.0);
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const size_t i = g.Index(x, y);
       if (g.cls[i] < 0) continue;
       const double range = g.points_C[i].norm();
-      const double f_dist = m.peak * std::exp(-m.falloff * std::max(0.0, range - m.full_range));
+      // Within full_range the exponent is -0 and exp gives exactly 1.
+      const double f_dist = range <= m.full_range
+                                ? m.peak
+                                : m.peak * std::exp(-m.falloff * (range - m.full_range));
       const double f_angle =
-          std::pow(std::max(m.angle_floor, CosIncidence(g, x, y)), m.angle_exponent);
-      const double b = boundary.at<float>(y, x);
-      const double f_boundary = 1 - m.boundary_drop * std::exp(-b / (m.boundary_width_px * px));
-      conf[i] = std::clamp(f_dist * f_angle * f_boundary + noise.At(x, y), m.confidence_min,
-                           m.confidence_max);
+          std::pow(std::max(m.angle_floor, CosIncidence(g, x, y, range)), m.angle_exponent);
+      conf[i] = std::clamp(f_dist * f_angle * f_boundary(boundary.at<float>(y, x)) +
+                               noise.At(x, y),
+                           m.confidence_min, m.confidence_max);
     }
   }
 
@@ -266,7 +331,7 @@ FrameSegmentation SegmentSynthetic(const NoiseModel& m, const PinholeCamera& cam
         DrawConfusion(m, m.partners[static_cast<size_t>(region_cls[r])], sum[r] / count[r], rng);
   }
 
-  FrameSegmentation out = EmptyFrame(g.width, g.height, true);
+  FrameSegmentation out = EmptyFrame(g.width, g.height, with_topk);
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const size_t i = g.Index(x, y);

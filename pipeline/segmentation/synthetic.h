@@ -19,8 +19,10 @@ uint64_t FrameSeed(uint64_t seed, std::string_view timestamp);
 // nearness to a label boundary plus low-frequency noise, region-coherent confusions with
 // partner classes at low confidence, and top-k probabilities. Pixels without depth or label get
 // label 0 and confidence 0. Every class id in `labels_gt` must be < model.partners.size().
+// Without `with_topk` the top-k images stay empty; labels and confidence are the same either way
+// (only Bayesian fusion reads ranks 2 and 3).
 FrameSegmentation SegmentSynthetic(const NoiseModel& model, const PinholeCamera& camera,
                                    const ImageU8& labels_gt, const ImageU16& depth,
-                                   uint64_t frame_seed);
+                                   uint64_t frame_seed, bool with_topk = true);
 
 }  // namespace semexp::segmentation

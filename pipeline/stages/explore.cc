@@ -215,7 +215,7 @@ class Exploration {
         scene_.renderer.Render(camera_, T_W_C, options_.clip_near, options_.clip_far), camera_);
     const segmentation::FrameSegmentation seg = segmentation::SegmentSynthetic(
         noise_, camera_, sensed.labels, sensed.depth,
-        segmentation::FrameSeed(options_.segment_seed, frame.timestamp));
+        segmentation::FrameSeed(options_.segment_seed, frame.timestamp), bayes_fused_);
     const cloud::AnnotatedCloud cloud =
         cloud::Backproject(camera_, T_W_C, sensed.depth, &seg, annotate_);
     const auto index = static_cast<uint32_t>(frame_index_ - 1);
@@ -343,6 +343,10 @@ class Exploration {
   map::SemanticOcTree tree_;
   map::Integrator integrator_;
   const cloud::AnnotateOptions annotate_{};  // semexp-annotate's defaults
+  // Whether a map fuses with Bayes, the only reader of the segmentation's ranks 2 and 3.
+  const bool bayes_fused_ = options_.integrator.fusion == map::Fusion::kBayes ||
+                            (options_.publish_map &&
+                             options_.PublishedIntegrator().fusion == map::Fusion::kBayes);
   Visibility visibility_;
   std::vector<map::NodeChange> changes_;
   StagingDir staging_;

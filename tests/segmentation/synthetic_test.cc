@@ -195,6 +195,59 @@ TEST(SegmentSynthetic, SameFrameGivesSameOutputOtherSeedOrFrameDoesNot) {
   EXPECT_NE(Segment(m, labels, depth, 1, "12.6").confidence.data, a.confidence.data);
 }
 
+// A frame with four classes in tiles, a hole without depth and a plane slanting from 1.3 to
+// beyond 6 m: every part of the model is at work (boundaries, grazing angles, low-confidence
+// confusions, top-k).
+std::pair<ImageU8, ImageU16> MixedFrame() {
+  const PinholeCamera cam = SmallCamera();
+  ImageU8 labels(cam.width, cam.height);
+  constexpr uint8_t kClasses[] = {kWall, kChair, 8, 24};  // wall, chair, bed, sofa (id + 1)
+  for (int y = 0; y < cam.height; ++y) {
+    for (int x = 0; x < cam.width; ++x) labels.at(x, y) = kClasses[(x / 23 + y / 17) % 4];
+  }
+  ImageU16 depth = PlaneDepth(cam, 0.8, 1, 2.5);
+  for (int y = 50; y < 60; ++y) {
+    for (int x = 70; x < 95; ++x) depth.at(x, y) = 0;
+  }
+  return {labels, depth};
+}
+
+uint64_t Fnv1a(uint64_t hash, const void* data, size_t bytes) {
+  for (size_t i = 0; i < bytes; ++i) {
+    hash ^= static_cast<const unsigned char*>(data)[i];
+    hash *= 1099511628211ULL;
+  }
+  return hash;
+}
+
+TEST(SegmentSynthetic, OutputOfAFixedFrameIsPinned) {
+  // The hash of every stored image of MixedFrame under the shipped model, computed when the
+  // implementation was first written: a faster rewrite must give the same bytes (flights and maps
+  // already recorded are re-segmented to the same result).
+  const auto [labels, depth] = MixedFrame();
+  const FrameSegmentation f = Segment(DefaultModel(), labels, depth, 3, "41.200000");
+  uint64_t hash = 14695981039346656037ULL;
+  hash = Fnv1a(hash, f.labels.data.data(), f.labels.data.size());
+  hash = Fnv1a(hash, f.confidence.data.data(), f.confidence.data.size() * 2);
+  hash = Fnv1a(hash, f.topk_class.data.data(), f.topk_class.data.size());
+  hash = Fnv1a(hash, f.topk_prob.data.data(), f.topk_prob.data.size() * 2);
+  std::set<uint8_t> seen(f.labels.data.begin(), f.labels.data.end());
+  EXPECT_GT(seen.size(), 5U);  // the four classes, none, and at least one confusion
+  EXPECT_EQ(hash, 0x16fb1a895875696aULL);
+}
+
+TEST(SegmentSynthetic, WithoutTopkLabelsAndConfidenceAreTheSame) {
+  const auto [labels, depth] = MixedFrame();
+  const NoiseModel m = DefaultModel();
+  const uint64_t seed = FrameSeed(3, "41.200000");
+  const FrameSegmentation full = SegmentSynthetic(m, SmallCamera(), labels, depth, seed, true);
+  const FrameSegmentation bare = SegmentSynthetic(m, SmallCamera(), labels, depth, seed, false);
+  EXPECT_TRUE(bare.topk_class.empty());
+  EXPECT_TRUE(bare.topk_prob.empty());
+  EXPECT_EQ(bare.labels.data, full.labels.data);
+  EXPECT_EQ(bare.confidence.data, full.confidence.data);
+}
+
 TEST(SegmentSynthetic, FrameSeedIsStable) {
   // SplitMix64(FNV-1a(timestamp) ^ SplitMix64(seed)), values from an independent Python
   // implementation: outputs stay reproducible across builds and platforms.

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+#include <limits>
+
 namespace semexp::segmentation {
 namespace {
 
@@ -50,6 +54,32 @@ TEST(SegmentTopk, WithoutTopkImagesOnlyLabelAndConfidence) {
   EXPECT_EQ(f.labels.at(0, 0), 1);
   EXPECT_EQ(f.confidence.at(0, 0), 65535);
   EXPECT_TRUE(f.topk_class.empty());
+}
+
+TEST(SegmentTopk, EncodeUnitRoundsHalfAwayFromZeroLikeLround) {
+  // Every 257th float of (0, 1), the floats nearest each k + 0.5, and the edges.
+  auto reference = [](float v) {
+    if (!std::isfinite(v) || v <= 0) return uint16_t{0};
+    if (v >= 1) return uint16_t{65535};
+    return static_cast<uint16_t>(std::lround(static_cast<double>(v) * 65535.0));
+  };
+  int checked = 0;
+  for (uint32_t bits = 1; bits < 0x3f800000U; bits += 257) {
+    float v = 0;
+    std::memcpy(&v, &bits, sizeof v);
+    ASSERT_EQ(EncodeUnit(v), reference(v)) << v;
+    ++checked;
+  }
+  for (int k = 0; k < 65535; ++k) {
+    const auto tie = static_cast<float>((k + 0.5) / 65535.0);
+    ASSERT_EQ(EncodeUnit(tie), reference(tie)) << k;
+  }
+  EXPECT_GT(checked, 4000000);
+  EXPECT_EQ(EncodeUnit(0.5F), 32768);  // 32767.5, the one tie a float in (0, 1) can give, goes up
+  EXPECT_EQ(EncodeUnit(-0.0F), 0);
+  EXPECT_EQ(EncodeUnit(std::numeric_limits<float>::quiet_NaN()), 0);
+  EXPECT_EQ(EncodeUnit(std::numeric_limits<float>::infinity()), 0);
+  EXPECT_EQ(EncodeUnit(1.5F), 65535);
 }
 
 }  // namespace
