@@ -6,6 +6,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/parallel.h"
 #include "pipeline/map/fusion.h"
+#include "pipeline/map/grid_ray_avx2.h"
 
 namespace semexp::map {
 namespace {
@@ -72,10 +73,12 @@ Integrator::Integrator(SemanticOcTree& tree, const IntegratorOptions& options)
   grid_.stride[1] = side_;
   grid_.stride[0] = static_cast<int64_t>(side_) * side_;
   const size_t cells = static_cast<size_t>(side_) * side_ * side_;
-  state_.assign(cells, 0);
+  // One byte past the cells in each marking grid: the spare that AVX2 lanes without a cell write.
+  spare_cell_ = static_cast<int64_t>(cells);
+  state_.assign(cells + 1, 0);
   slot_.assign(cells, -1);
   free_.resize(static_cast<size_t>(std::max(0, options.threads - 1)));
-  for (auto& grid : free_) grid.assign(cells, 0);
+  for (auto& grid : free_) grid.assign(cells + 1, 0);
   scratch_.resize(free_.size() + 1);
 }
 
@@ -148,8 +151,14 @@ void Integrator::TraceRange(const cloud::AnnotatedCloud& cloud, const octomap::p
   const size_t n = scratch.ends.size();
   scratch.results.resize(n);
   scratch.keys.resize(n);
-  TraceRaysInGrid(tree_, grid_, origin, origin_key, scratch.ends.data(), n, scratch.results.data(),
-                  scratch.keys.data(), [free](int64_t cell) { free[cell] = kFree; });
+  if (HasAvx2()) {
+    MarkRaysInGridAvx2(tree_, grid_, origin, origin_key, scratch.ends.data(), n,
+                       scratch.results.data(), scratch.keys.data(), free, spare_cell_);
+  } else {
+    TraceRaysInGrid(tree_, grid_, origin, origin_key, scratch.ends.data(), n,
+                    scratch.results.data(), scratch.keys.data(),
+                    [free](int64_t cell) { free[cell] = kFree; });
+  }
 
   for (size_t r = 0; r < n; ++r) {
     // Rays whose ends lie at the grid's edge (never at 0.15 m / 5 m; kept for safety) go through

@@ -114,7 +114,8 @@ class Integrator {
   int half_ = 0;                            // grid half-size in voxels
   int side_ = 0;                            // 2 * half + 1
   KeyGrid grid_;                            // the cube of cells around this frame's sensor
-  std::vector<uint8_t> state_;              // per cell: 0 untouched, 1 free, 2 occupied
+  int64_t spare_cell_ = 0;                  // index of the byte past the cells (grid_ray_avx2.h)
+  std::vector<uint8_t> state_;              // per cell: 0 untouched, 1 free, 2 occupied; + spare
   std::vector<std::vector<uint8_t>> free_;  // per extra thread: its free marks
   std::vector<RayScratch> scratch_;         // per thread
   std::vector<int64_t> end_cell_;  // per point: its surface cell, -1 none, -2 outside the grid

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <vector>  // octomap/OcTreeKey.h uses std::vector without including it
 
 #include <octomap/OcTreeKey.h>
 #include <octomap/octomap_types.h>

@@ -1,5 +1,6 @@
 // The integrator against stock OctoMap and hand-computed aggregation.
 #include "pipeline/map/integrator.h"
+#include "pipeline/map/grid_ray_avx2.h"
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -174,6 +175,52 @@ TEST(TraceRaysInGrid, VisitsEveryRaysCells) {
     EXPECT_EQ(keys[i], key) << i;
   }
   EXPECT_EQ(results.back(), GridRay::kOutsideTree);
+}
+
+// Four rays at a time in AVX2 lanes, set up four at a time: the same cells as TraceRay's, the same
+// results and end keys as TraceRaysInGrid's, and nothing written but marks and the spare byte.
+TEST(MarkRaysInGridAvx2, MarksEveryRaysCellsAndNothingElse) {
+  if (!HasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  SemanticOcTree tree(0.15);
+  const octomap::point3d origin(-1.2F, 0.75F, 0.9F);
+  octomap::OcTreeKey origin_key;
+  ASSERT_TRUE(tree.coordToKeyChecked(origin, origin_key));
+  const KeyGrid grid = GridAround(origin_key);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
+  std::uniform_real_distribution<float> len(0.0F, 5.0F);
+  std::vector<octomap::point3d> ends;
+  for (int i = 0; i < 5003; ++i) {
+    const octomap::point3d dir = octomap::point3d(u(rng), u(rng), u(rng)).normalized();
+    ends.push_back(origin + dir * (i % 7 == 0 ? 0.01F : len(rng)));  // some in the origin voxel
+  }
+  ends.push_back(origin + octomap::point3d(0, 0, 3.0F));   // axis-aligned
+  ends.push_back(origin + octomap::point3d(0, -2.5F, 0));  // axis-aligned, backwards
+  ends.push_back(octomap::point3d(1e7F, 0, 0));            // outside the tree
+  ends.push_back(origin + octomap::point3d(5.85F, 0, 0));  // outside the grid
+  const auto cells = static_cast<int64_t>(grid.side) * grid.side * grid.side;
+  std::vector<uint8_t> expected(static_cast<size_t>(cells) + 1, 0);
+  std::vector<GridRay> expected_results(ends.size());
+  std::vector<octomap::OcTreeKey> expected_keys(ends.size());
+  TraceRaysInGrid(tree, grid, origin, origin_key, ends.data(), ends.size(),
+                  expected_results.data(), expected_keys.data(),
+                  [&](int64_t cell) { expected[static_cast<size_t>(cell)] = 1; });
+  std::vector<uint8_t> marks(static_cast<size_t>(cells) + 1, 0);
+  std::vector<GridRay> results(ends.size());
+  std::vector<octomap::OcTreeKey> keys(ends.size());
+  MarkRaysInGridAvx2(tree, grid, origin, origin_key, ends.data(), ends.size(), results.data(),
+                     keys.data(), marks.data(), cells);
+  marks.back() = 0;  // the spare
+  EXPECT_GT(std::count(expected.begin(), expected.end(), 1), 5000);
+  EXPECT_EQ(marks, expected);
+  EXPECT_EQ(results, expected_results);
+  for (size_t i = 0; i < ends.size(); ++i) {
+    if (results[i] != GridRay::kOutsideTree) {
+      EXPECT_EQ(keys[i], expected_keys[i]) << i;
+    }
+  }
+  EXPECT_EQ(results[ends.size() - 2], GridRay::kOutsideTree);
+  EXPECT_EQ(results.back(), GridRay::kOutsideGrid);
 }
 
 // The same frames fused with 1, 2 and 3 ray-tracing threads give identical trees and updates.
