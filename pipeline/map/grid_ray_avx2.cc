@@ -12,41 +12,6 @@ namespace {
 
 constexpr int kLanes = 4;
 
-// The four lanes' DDA state between vector runs (TraceRay's t_max, t_delta per axis; the cell
-// steps along x, y, z; the current and last cell; the ray's length).
-struct alignas(32) Lanes {
-  double tx[kLanes], ty[kLanes], tz[kLanes];
-  double dx[kLanes], dy[kLanes], dz[kLanes];
-  double limit[kLanes];
-  int64_t step_x[kLanes], step_y[kLanes], step_z[kLanes];
-  int64_t cell[kLanes], cell_end[kLanes];
-
-  void Set(int lane, const GridRayState& ray) {
-    tx[lane] = ray.t_max[0];
-    ty[lane] = ray.t_max[1];
-    tz[lane] = ray.t_max[2];
-    dx[lane] = ray.t_delta[0];
-    dy[lane] = ray.t_delta[1];
-    dz[lane] = ray.t_delta[2];
-    limit[lane] = ray.limit;
-    step_x[lane] = ray.offsets[3];  // GridRayState::offsets: z, z, y, x
-    step_y[lane] = ray.offsets[2];
-    step_z[lane] = ray.offsets[0];
-    cell[lane] = ray.cell;
-    cell_end[lane] = ray.cell_end;
-  }
-
-  // An idle lane: every step takes z by 0 and stays at its end, so it is always done.
-  void Idle(int lane) {
-    tx[lane] = ty[lane] = tz[lane] = 0;
-    dx[lane] = dy[lane] = dz[lane] = 0;
-    limit[lane] = 0;
-    step_x[lane] = step_y[lane] = step_z[lane] = 0;
-    cell[lane] = cell_end[lane] = 0;
-  }
-};
-
-
 // SetUpGridRay's arithmetic, four rays at a time: the per-frame terms once, then per ray the same
 // float and double operations, lane by lane (the square root and the nine divisions of each ray
 // are where a scalar set-up spends its time).
@@ -164,6 +129,35 @@ class FourRaySetUp {
   __m256d numerator_minus_[3];
 };
 
+// The four lanes' DDA state, kept in registers (the struct is only a name for them once
+// inlined); a ray enters lane l by blends under a mask, without a round trip through memory.
+struct LaneRegisters {
+  __m256d tx, ty, tz;  // TraceRay's t_max per axis
+  __m256d dx, dy, dz;  // t_delta per axis
+  __m256d limit;       // the ray's length
+  __m256i step_x, step_y, step_z;  // cell steps
+  __m256i cell, cell_end;
+
+  __attribute__((target("avx2"), always_inline)) inline void Enter(int lane,
+                                                                   const GridRayState& ray) {
+    const __m256i mi = _mm256_cmpeq_epi64(_mm256_set_epi64x(3, 2, 1, 0), _mm256_set1_epi64x(lane));
+    const __m256d m = _mm256_castsi256_pd(mi);
+    tx = _mm256_blendv_pd(tx, _mm256_set1_pd(ray.t_max[0]), m);
+    ty = _mm256_blendv_pd(ty, _mm256_set1_pd(ray.t_max[1]), m);
+    tz = _mm256_blendv_pd(tz, _mm256_set1_pd(ray.t_max[2]), m);
+    dx = _mm256_blendv_pd(dx, _mm256_set1_pd(ray.t_delta[0]), m);
+    dy = _mm256_blendv_pd(dy, _mm256_set1_pd(ray.t_delta[1]), m);
+    dz = _mm256_blendv_pd(dz, _mm256_set1_pd(ray.t_delta[2]), m);
+    limit = _mm256_blendv_pd(limit, _mm256_set1_pd(ray.limit), m);
+    // GridRayState::offsets: z, z, y, x.
+    step_x = _mm256_blendv_epi8(step_x, _mm256_set1_epi64x(ray.offsets[3]), mi);
+    step_y = _mm256_blendv_epi8(step_y, _mm256_set1_epi64x(ray.offsets[2]), mi);
+    step_z = _mm256_blendv_epi8(step_z, _mm256_set1_epi64x(ray.offsets[0]), mi);
+    cell = _mm256_blendv_epi8(cell, _mm256_set1_epi64x(ray.cell), mi);
+    cell_end = _mm256_blendv_epi8(cell_end, _mm256_set1_epi64x(ray.cell_end), mi);
+  }
+};
+
 }  // namespace
 
 bool HasAvx2() {
@@ -197,75 +191,66 @@ __attribute__((target("avx2"))) void MarkRaysInGridAvx2(
     for (size_t b = 0; b < batch_size; ++b) marks[batch[b].cell] = 1;
     return batch_size > 0;
   };
-  // Puts the next ray with cells to step through in `lane`; false when none is left.
-  Lanes lanes;
-  auto take = [&](int lane) {
-    if (batch_next == batch_size && !refill()) {
-      lanes.Idle(lane);
-      return false;
-    }
-    lanes.Set(lane, batch[batch_next++]);
-    return true;
+  // The next ray with cells to step through, or nullptr when none is left.
+  auto take = [&]() -> const GridRayState* {
+    if (batch_next == batch_size && !refill()) return nullptr;
+    return &batch[batch_next++];
   };
+  // An idle lane: every step takes z by 0 and stays at its end, so it is always finished.
+  GridRayState idle{};
+  idle.cell = idle.cell_end = 0;
+  idle.limit = 0;
+  for (int a = 0; a < 3; ++a) idle.t_max[a] = idle.t_delta[a] = 0;
+  for (int64_t& offset : idle.offsets) offset = 0;
+
+  LaneRegisters r{};
   bool live[kLanes];  // the lane holds a ray
   int active = 0;
   for (int lane = 0; lane < kLanes; ++lane) {
-    live[lane] = take(lane);
+    const GridRayState* ray = take();
+    live[lane] = ray != nullptr;
     active += live[lane] ? 1 : 0;
+    r.Enter(lane, live[lane] ? *ray : idle);
   }
   const __m256i spare_cell = _mm256_set1_epi64x(spare);
   while (active > 0) {
-    __m256d tx = _mm256_load_pd(lanes.tx);
-    __m256d ty = _mm256_load_pd(lanes.ty);
-    __m256d tz = _mm256_load_pd(lanes.tz);
-    const __m256d dx = _mm256_load_pd(lanes.dx);
-    const __m256d dy = _mm256_load_pd(lanes.dy);
-    const __m256d dz = _mm256_load_pd(lanes.dz);
-    const __m256d limit = _mm256_load_pd(lanes.limit);
-    const __m256i step_x = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.step_x));
-    const __m256i step_y = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.step_y));
-    const __m256i step_z = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.step_z));
-    const __m256i cell_end = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.cell_end));
-    __m256i cell = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.cell));
-    int done = 0;
-    while (done == 0) {
-      // StepGridRay's choice per lane: x if tx < ty, else y; then z unless that one is < tz.
-      const __m256d x_first = _mm256_cmp_pd(tx, ty, _CMP_LT_OS);
-      const __m256d not_z = _mm256_cmp_pd(_mm256_min_pd(tx, ty), tz, _CMP_LT_OS);
-      const __m256d take_x = _mm256_and_pd(x_first, not_z);
-      const __m256d take_y = _mm256_andnot_pd(x_first, not_z);
-      tx = _mm256_blendv_pd(tx, _mm256_add_pd(tx, dx), take_x);
-      ty = _mm256_blendv_pd(ty, _mm256_add_pd(ty, dy), take_y);
-      tz = _mm256_blendv_pd(_mm256_add_pd(tz, dz), tz, not_z);
-      const __m256i step = _mm256_or_si256(
-          _mm256_or_si256(_mm256_and_si256(_mm256_castpd_si256(take_x), step_x),
-                          _mm256_and_si256(_mm256_castpd_si256(take_y), step_y)),
-          _mm256_andnot_si256(_mm256_castpd_si256(not_z), step_z));
-      cell = _mm256_add_epi64(cell, step);
-      const __m256d past =
-          _mm256_cmp_pd(_mm256_min_pd(_mm256_min_pd(tx, ty), tz), limit, _CMP_GT_OS);
-      const __m256i finished =
-          _mm256_or_si256(_mm256_cmpeq_epi64(cell, cell_end), _mm256_castpd_si256(past));
-      // A finished lane does not mark its cell (StepGridRay's breaks): it writes the spare byte.
-      const __m256i mark = _mm256_blendv_epi8(cell, spare_cell, finished);
-      const __m128i low = _mm256_castsi256_si128(mark);
-      const __m128i high = _mm256_extracti128_si256(mark, 1);
-      marks[_mm_cvtsi128_si64(low)] = 1;
-      marks[_mm_extract_epi64(low, 1)] = 1;
-      marks[_mm_cvtsi128_si64(high)] = 1;
-      marks[_mm_extract_epi64(high, 1)] = 1;
-      done = _mm256_movemask_pd(_mm256_castsi256_pd(finished));
-    }
-    // Keep the unfinished lanes' state; refill or idle the finished ones.
-    _mm256_store_pd(lanes.tx, tx);
-    _mm256_store_pd(lanes.ty, ty);
-    _mm256_store_pd(lanes.tz, tz);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes.cell), cell);
+    // StepGridRay's choice per lane: x if r.tx < r.ty, else y; then z unless that one is < r.tz.
+    const __m256d x_first = _mm256_cmp_pd(r.tx, r.ty, _CMP_LT_OS);
+    const __m256d not_z = _mm256_cmp_pd(_mm256_min_pd(r.tx, r.ty), r.tz, _CMP_LT_OS);
+    const __m256d take_x = _mm256_and_pd(x_first, not_z);
+    const __m256d take_y = _mm256_andnot_pd(x_first, not_z);
+    r.tx = _mm256_blendv_pd(r.tx, _mm256_add_pd(r.tx, r.dx), take_x);
+    r.ty = _mm256_blendv_pd(r.ty, _mm256_add_pd(r.ty, r.dy), take_y);
+    r.tz = _mm256_blendv_pd(_mm256_add_pd(r.tz, r.dz), r.tz, not_z);
+    const __m256i step = _mm256_or_si256(
+        _mm256_or_si256(_mm256_and_si256(_mm256_castpd_si256(take_x), r.step_x),
+                        _mm256_and_si256(_mm256_castpd_si256(take_y), r.step_y)),
+        _mm256_andnot_si256(_mm256_castpd_si256(not_z), r.step_z));
+    r.cell = _mm256_add_epi64(r.cell, step);
+    const __m256d past =
+        _mm256_cmp_pd(_mm256_min_pd(_mm256_min_pd(r.tx, r.ty), r.tz), r.limit, _CMP_GT_OS);
+    const __m256i finished =
+        _mm256_or_si256(_mm256_cmpeq_epi64(r.cell, r.cell_end), _mm256_castpd_si256(past));
+    // A finished lane does not mark its r.cell (StepGridRay's breaks): it writes the spare byte.
+    const __m256i mark = _mm256_blendv_epi8(r.cell, spare_cell, finished);
+    const __m128i low = _mm256_castsi256_si128(mark);
+    const __m128i high = _mm256_extracti128_si256(mark, 1);
+    marks[_mm_cvtsi128_si64(low)] = 1;
+    marks[_mm_extract_epi64(low, 1)] = 1;
+    marks[_mm_cvtsi128_si64(high)] = 1;
+    marks[_mm_extract_epi64(high, 1)] = 1;
+    const int done = _mm256_movemask_pd(_mm256_castsi256_pd(finished));
+    if (done == 0) continue;
+    // Refill the finished lanes, or idle them when no ray is left.
     for (int lane = 0; lane < kLanes; ++lane) {
       if ((done >> lane & 1) == 0 || !live[lane]) continue;
-      if (!take(lane)) {
+      const GridRayState* ray = take();
+      if (ray == nullptr) {
         live[lane] = false;
         --active;
+        r.Enter(lane, idle);
+      } else {
+        r.Enter(lane, *ray);
       }
     }
   }
