@@ -296,17 +296,27 @@ FrameSegmentation SegmentSynthetic(const NoiseModel& m, const PinholeCamera& cam
 
   BoundaryFactor f_boundary(m.boundary_drop, m.boundary_width_px * px);
   std::vector<double> conf(g.cls.size(), 0.0);
+  // Row by row in two passes: the geometric terms first (square roots and a division per pixel,
+  // independent from pixel to pixel, so they overlap in the core), then the rest.
+  std::vector<double> range(static_cast<size_t>(g.width));
+  std::vector<double> cos_incidence(static_cast<size_t>(g.width));
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const size_t i = g.Index(x, y);
       if (g.cls[i] < 0) continue;
-      const double range = g.points_C[i].norm();
+      const auto c = static_cast<size_t>(x);
+      range[c] = g.points_C[i].norm();
+      cos_incidence[c] = CosIncidence(g, x, y, range[c]);
+    }
+    for (int x = 0; x < g.width; ++x) {
+      const size_t i = g.Index(x, y);
+      if (g.cls[i] < 0) continue;
+      const auto c = static_cast<size_t>(x);
       // Within full_range the exponent is -0 and exp gives exactly 1.
-      const double f_dist = range <= m.full_range
+      const double f_dist = range[c] <= m.full_range
                                 ? m.peak
-                                : m.peak * std::exp(-m.falloff * (range - m.full_range));
-      const double f_angle =
-          std::pow(std::max(m.angle_floor, CosIncidence(g, x, y, range)), m.angle_exponent);
+                                : m.peak * std::exp(-m.falloff * (range[c] - m.full_range));
+      const double f_angle = std::pow(std::max(m.angle_floor, cos_incidence[c]), m.angle_exponent);
       conf[i] = std::clamp(f_dist * f_angle * f_boundary(boundary.at<float>(y, x)) +
                                noise.At(x, y),
                            m.confidence_min, m.confidence_max);
