@@ -72,11 +72,14 @@ Eigen::Vector3d Tangent(const FrameGeometry& g, int x, int y, int dx, int dy) {
   return Eigen::Vector3d::Zero();
 }
 
-// cos of the angle between the viewing ray (length `range`) and the surface normal estimated from
-// the depth; 1 (head-on) where no normal can be estimated.
-double CosIncidence(const FrameGeometry& g, int x, int y, double range) {
-  const Eigen::Vector3d n = Tangent(g, x, y, 1, 0).cross(Tangent(g, x, y, 0, 1));
-  const Eigen::Vector3d& ray = g.points_C[g.Index(x, y)];
+// The surface normal estimated from the depth (not unit length; zero where none can be).
+Eigen::Vector3d Normal(const FrameGeometry& g, int x, int y) {
+  return Tangent(g, x, y, 1, 0).cross(Tangent(g, x, y, 0, 1));
+}
+
+// cos of the angle between the viewing ray `ray` (length `range`) and the normal `n`; 1 (head-on)
+// where no normal could be estimated.
+double CosIncidence(const Eigen::Vector3d& n, const Eigen::Vector3d& ray, double range) {
   const double norms = n.norm() * range;
   if (norms <= 0) return 1.0;
   return std::min(1.0, std::abs(n.dot(ray)) / norms);
@@ -296,17 +299,22 @@ FrameSegmentation SegmentSynthetic(const NoiseModel& m, const PinholeCamera& cam
 
   BoundaryFactor f_boundary(m.boundary_drop, m.boundary_width_px * px);
   std::vector<double> conf(g.cls.size(), 0.0);
-  // Row by row in two passes: the geometric terms first (square roots and a division per pixel,
-  // independent from pixel to pixel, so they overlap in the core), then the rest.
+  // Row by row in passes: the normals (branching on neighbours), then the geometric terms (square
+  // roots and a division per pixel, independent from pixel to pixel, so they overlap in the
+  // core), then the rest.
   std::vector<double> range(static_cast<size_t>(g.width));
   std::vector<double> cos_incidence(static_cast<size_t>(g.width));
+  std::vector<Eigen::Vector3d> normal(static_cast<size_t>(g.width));
   for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      if (g.cls[g.Index(x, y)] >= 0) normal[static_cast<size_t>(x)] = Normal(g, x, y);
+    }
     for (int x = 0; x < g.width; ++x) {
       const size_t i = g.Index(x, y);
       if (g.cls[i] < 0) continue;
       const auto c = static_cast<size_t>(x);
       range[c] = g.points_C[i].norm();
-      cos_incidence[c] = CosIncidence(g, x, y, range[c]);
+      cos_incidence[c] = CosIncidence(normal[c], g.points_C[i], range[c]);
     }
     for (int x = 0; x < g.width; ++x) {
       const size_t i = g.Index(x, y);
