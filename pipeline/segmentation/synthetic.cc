@@ -45,7 +45,7 @@ FrameGeometry Backproject(const PinholeCamera& camera, const ImageU8& labels_gt,
   g.width = labels_gt.width;
   g.height = labels_gt.height;
   g.cls.assign(labels_gt.data.size(), -1);
-  g.points_C.assign(labels_gt.data.size(), Eigen::Vector3d::Zero());
+  g.points_C.resize(labels_gt.data.size());  // set where cls >= 0, read nowhere else
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const uint16_t raw = depth.at(x, y);
