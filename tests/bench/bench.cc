@@ -28,6 +28,7 @@
 #include "pipeline/core/labels.h"
 #include "pipeline/db/database.h"
 #include "pipeline/io/flight.h"
+#include "pipeline/map/grid_ray_avx2.h"
 #include "pipeline/map/integrator.h"
 #include "pipeline/io/map_log.h"
 #include "pipeline/map/map_change.h"
@@ -285,12 +286,13 @@ json BenchFusion(const Inputs& in, json& memory_out) {
   return f;
 }
 
-// Profile: the share of Integrate spent in the ray traversal alone (TraceRaysInGrid into a
-// checksum, the same rays as Integrate). Frame by frame, each Integrate timed right beside the
+// Profile: the share of Integrate spent in the ray traversal alone (the integrator's own:
+// MarkRaysInGridAvx2 where the CPU has AVX2, else TraceRaysInGrid into a checksum; the same rays
+// as Integrate). Frame by frame, each Integrate timed right beside the
 // traversal of the same frame, so that both see the same machine load.
 json BenchTraversal(const Inputs& in) {
   // Single-threaded, so that the share compares like with like: the integrator's own traversal
-  // (TraceRaysInGrid into a grid around the sensor, as Integrate does) beside Integrate.
+  // into a grid around the sensor, as Integrate does, beside Integrate.
   map::IntegratorOptions options;
   options.threads = 1;
   map::SemanticOcTree tree(options.resolution);
@@ -300,6 +302,10 @@ json BenchTraversal(const Inputs& in) {
   grid.side = 2 * half + 1;
   grid.stride[1] = grid.side;
   grid.stride[0] = static_cast<int64_t>(grid.side) * grid.side;
+  // The integrator's path: four AVX2 lanes marking a byte grid where the CPU has AVX2.
+  const bool avx2 = map::HasAvx2();
+  const int64_t spare = static_cast<int64_t>(grid.side) * grid.side * grid.side;
+  std::vector<uint8_t> marks(avx2 ? static_cast<size_t>(spare) + 1 : 0);
   uint64_t sink = 0;
   uint64_t steps = 0;
   auto visit = [&](int64_t cell) {
@@ -330,12 +336,25 @@ json BenchTraversal(const Inputs& in) {
     }
     results.resize(ends.size());
     keys.resize(ends.size());
-    map::TraceRaysInGrid(tree, grid, origin, origin_key, ends.data(), ends.size(), results.data(),
-                         keys.data(), visit);
+    if (avx2) {
+      std::fill(marks.begin(), marks.end(), 0);
+      const auto t2 = Clock::now();
+      map::MarkRaysInGridAvx2(tree, grid, origin, origin_key, ends.data(), ends.size(),
+                              results.data(), keys.data(), marks.data(), spare);
+      t_trace += Seconds(t2, Clock::now());
+      sink += static_cast<uint64_t>(std::count(marks.begin(), marks.end() - 1, 1));
+      // The steps, counted untimed by the SSE2 traversal of the same rays.
+      map::TraceRaysInGrid(tree, grid, origin, origin_key, ends.data(), ends.size(),
+                           results.data(), keys.data(), [&steps](int64_t) { ++steps; });
+    } else {
+      map::TraceRaysInGrid(tree, grid, origin, origin_key, ends.data(), ends.size(),
+                           results.data(), keys.data(), visit);
+      t_trace += Seconds(t1, Clock::now());
+    }
     t_integrate += Seconds(t0, t1);
-    t_trace += Seconds(t1, Clock::now());
   }
   return {{"traversal_s", t_trace},
+          {"traversal", avx2 ? "MarkRaysInGridAvx2" : "TraceRaysInGrid"},
           {"integrate_s", t_integrate},
           {"voxel_steps", steps},
           {"ns_per_step", 1e9 * t_trace / static_cast<double>(steps)},
@@ -711,8 +730,8 @@ void WriteMarkdown(const json& j, const fs::path& path) {
   const int per_set = g["candidates"].get<int>() / std::max(1, g["candidate_sets"].get<int>());
   md << "\n## Where the time goes\n\n"
      << "- Fusion (semexp Integrator, " << Fmt(t["integrate_s"]) << " s for all frames in this "
-     << "pass, 1 thread): the ray traversal alone (TraceRaysInGrid over the same rays into a "
-        "checksum, timed beside "
+     << "pass, 1 thread): the ray traversal alone (" << t["traversal"].get<std::string>()
+     << " over the same rays, timed beside "
      << "each frame's Integrate) takes " << Fmt(json(100 * trav)) << " % of Integrate, "
      << Fmt(t["ns_per_step"]) << " ns per voxel "
      << "step over " << t["voxel_steps"] << " steps; the remaining " << Fmt(json(100 * (1 - trav)))

@@ -9,9 +9,12 @@ bin=$build/bin
 out=reports/bench
 run=$out/run
 mkdir -p "$out"
-# The run is deterministic (seed 1): redo it only when missing or made with other iterations.
-stamp=$run/.bench_iterations
-if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$iterations" ] || [ ! -d "$run/clouds" ] ||
+# The run is deterministic (seed 1): redo it only when missing, made with other iterations or
+# by other binaries (a run recorded by an older version may lack options the bench reads).
+stamp=$run/.bench_inputs
+inputs="$iterations $(cat "$bin/semexp-explore" "$bin/semexp-segment" "$bin/semexp-annotate" \
+  "$bin/semexp-fuse" | sha256sum | cut -c1-16)"
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$inputs" ] || [ ! -d "$run/clouds" ] ||
   [ ! -f "$run/map/changes.log" ]; then
   rm -rf "$run"
   "$bin/semexp-explore" --world data/worlds/paper_house.json --utility svoi \
@@ -19,7 +22,7 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$iterations" ] || [ ! -d "$run/c
   "$bin/semexp-segment" --run "$run" --backend synthetic --quiet
   "$bin/semexp-annotate" --run "$run" --quiet
   "$bin/semexp-fuse" --run "$run" --quiet  # its map-state log feeds the gain measurement
-  echo "$iterations" >"$stamp"
+  echo "$inputs" >"$stamp"
 fi
 # make paper's experiment timed as it runs, into an empty runs directory: what `make paper` does
 # after the build (the rules from the experiment file, two runs at a time).
