@@ -136,6 +136,21 @@ TEST(TraceRayInGrid, VisitsTraceRaysKeysInOrder) {
             GridRay::kOutsideGrid);
 }
 
+// `count` rays from `origin` in random directions, up to 5 m long, every 7th inside the origin's
+// voxel.
+std::vector<octomap::point3d> RandomRays(const octomap::point3d& origin, unsigned seed,
+                                         int count) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
+  std::uniform_real_distribution<float> len(0.0F, 5.0F);
+  std::vector<octomap::point3d> ends;
+  for (int i = 0; i < count; ++i) {
+    const octomap::point3d dir = octomap::point3d(u(rng), u(rng), u(rng)).normalized();
+    ends.push_back(origin + dir * (i % 7 == 0 ? 0.01F : len(rng)));
+  }
+  return ends;
+}
+
 // Rays two at a time (SSE2 lanes, refilled as rays end at different lengths): every ray's cells,
 // results and end keys as TraceRay's, including rays with nothing to step and outside the tree.
 TEST(TraceRaysInGrid, VisitsEveryRaysCells) {
@@ -144,14 +159,7 @@ TEST(TraceRaysInGrid, VisitsEveryRaysCells) {
   octomap::OcTreeKey origin_key;
   ASSERT_TRUE(tree.coordToKeyChecked(origin, origin_key));
   const KeyGrid grid = GridAround(origin_key);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
-  std::uniform_real_distribution<float> len(0.0F, 5.0F);
-  std::vector<octomap::point3d> ends;
-  for (int i = 0; i < 5001; ++i) {
-    const octomap::point3d dir = octomap::point3d(u(rng), u(rng), u(rng)).normalized();
-    ends.push_back(origin + dir * (i % 7 == 0 ? 0.01F : len(rng)));  // some in the origin voxel
-  }
+  std::vector<octomap::point3d> ends = RandomRays(origin, 3, 5001);
   ends.push_back(origin + octomap::point3d(0, 0, 3.0F));  // axis-aligned
   ends.push_back(octomap::point3d(1e7F, 0, 0));           // outside the tree
   std::vector<int64_t> expected;
@@ -186,14 +194,7 @@ TEST(MarkRaysInGridAvx2, MarksEveryRaysCellsAndNothingElse) {
   octomap::OcTreeKey origin_key;
   ASSERT_TRUE(tree.coordToKeyChecked(origin, origin_key));
   const KeyGrid grid = GridAround(origin_key);
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
-  std::uniform_real_distribution<float> len(0.0F, 5.0F);
-  std::vector<octomap::point3d> ends;
-  for (int i = 0; i < 5003; ++i) {
-    const octomap::point3d dir = octomap::point3d(u(rng), u(rng), u(rng)).normalized();
-    ends.push_back(origin + dir * (i % 7 == 0 ? 0.01F : len(rng)));  // some in the origin voxel
-  }
+  std::vector<octomap::point3d> ends = RandomRays(origin, 4, 5003);
   ends.push_back(origin + octomap::point3d(0, 0, 3.0F));   // axis-aligned
   ends.push_back(origin + octomap::point3d(0, -2.5F, 0));  // axis-aligned, backwards
   ends.push_back(octomap::point3d(1e7F, 0, 0));            // outside the tree
