@@ -277,26 +277,9 @@ Ranked Rank(const NoiseModel& m, const std::vector<Partner>& partners, int true_
   return r;
 }
 
-}  // namespace
-
-uint64_t FrameSeed(uint64_t seed, std::string_view timestamp) {
-  uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64
-  for (const char ch : timestamp) {
-    hash ^= static_cast<unsigned char>(ch);
-    hash *= 1099511628211ULL;
-  }
-  return SplitMix64(hash ^ SplitMix64(seed));
-}
-
-FrameSegmentation SegmentSynthetic(const NoiseModel& m, const PinholeCamera& camera,
-                                   const ImageU8& labels_gt, const ImageU16& depth,
-                                   uint64_t frame_seed, bool with_topk) {
-  std::mt19937_64 rng(frame_seed);
-  const FrameGeometry g = Backproject(camera, labels_gt, depth);
-  const double px = g.width / m.reference_width;  // this image's pixels per reference pixel
-  const cv::Mat boundary = BoundaryDistance(g);
-  const NoiseField noise(g.width, g.height, m.noise_cell_px * px, m.noise_amplitude, rng);
-
+// Every pixel's confidence c (schemas/segmentation.md), 0 where the pixel has no class.
+std::vector<double> Confidences(const NoiseModel& m, const FrameGeometry& g,
+                                const cv::Mat& boundary, const NoiseField& noise, double px) {
   BoundaryFactor f_boundary(m.boundary_drop, m.boundary_width_px * px);
   std::vector<double> conf(g.cls.size(), 0.0);
   // Row by row in passes: the normals (branching on neighbours), then the geometric terms (square
@@ -330,9 +313,14 @@ FrameSegmentation SegmentSynthetic(const NoiseModel& m, const PinholeCamera& cam
                            m.confidence_min, m.confidence_max);
     }
   }
+  return conf;
+}
 
-  int regions = 0;
-  const std::vector<int> region = Regions(g, m.region_px * px, &regions);
+// Per region of `region` (`regions` of them): the partner class it is confused with, or -1, drawn
+// in region order from its mean confidence.
+std::vector<int> ConfusedPartners(const NoiseModel& m, const FrameGeometry& g,
+                                  const std::vector<int>& region, int regions,
+                                  const std::vector<double>& conf, std::mt19937_64& rng) {
   std::vector<double> sum(static_cast<size_t>(regions), 0.0);
   std::vector<int> count(static_cast<size_t>(regions), 0);
   std::vector<int> region_cls(static_cast<size_t>(regions), -1);
@@ -348,6 +336,32 @@ FrameSegmentation SegmentSynthetic(const NoiseModel& m, const PinholeCamera& cam
     confused[r] =
         DrawConfusion(m, m.partners[static_cast<size_t>(region_cls[r])], sum[r] / count[r], rng);
   }
+  return confused;
+}
+
+}  // namespace
+
+uint64_t FrameSeed(uint64_t seed, std::string_view timestamp) {
+  uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64
+  for (const char ch : timestamp) {
+    hash ^= static_cast<unsigned char>(ch);
+    hash *= 1099511628211ULL;
+  }
+  return SplitMix64(hash ^ SplitMix64(seed));
+}
+
+FrameSegmentation SegmentSynthetic(const NoiseModel& m, const PinholeCamera& camera,
+                                   const ImageU8& labels_gt, const ImageU16& depth,
+                                   uint64_t frame_seed, bool with_topk) {
+  std::mt19937_64 rng(frame_seed);
+  const FrameGeometry g = Backproject(camera, labels_gt, depth);
+  const double px = g.width / m.reference_width;  // this image's pixels per reference pixel
+  const cv::Mat boundary = BoundaryDistance(g);
+  const NoiseField noise(g.width, g.height, m.noise_cell_px * px, m.noise_amplitude, rng);
+  const std::vector<double> conf = Confidences(m, g, boundary, noise, px);
+  int regions = 0;
+  const std::vector<int> region = Regions(g, m.region_px * px, &regions);
+  const std::vector<int> confused = ConfusedPartners(m, g, region, regions, conf, rng);
 
   FrameSegmentation out = EmptyFrame(g.width, g.height, with_topk);
   for (int y = 0; y < g.height; ++y) {
