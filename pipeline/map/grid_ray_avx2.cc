@@ -196,12 +196,9 @@ __attribute__((target("avx2"))) void MarkRaysInGridAvx2(
     if (batch_next == batch_size && !refill()) return nullptr;
     return &batch[batch_next++];
   };
-  // An idle lane: every step takes z by 0 and stays at its end, so it is always finished.
-  GridRayState idle{};
-  idle.cell = idle.cell_end = 0;
-  idle.limit = 0;
-  for (int a = 0; a < 3; ++a) idle.t_max[a] = idle.t_delta[a] = 0;
-  for (int64_t& offset : idle.offsets) offset = 0;
+  // An idle lane, all zero: every step takes z by 0 and stays at its end, so it is always
+  // finished.
+  const GridRayState idle{};
 
   LaneRegisters r{};
   bool live[kLanes];  // the lane holds a ray
