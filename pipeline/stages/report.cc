@@ -144,8 +144,11 @@ void ReportOptions::Check() const {
   }
 }
 
-void RunReport(const ReportOptions& options, app::StageContext& ctx) {
-  // Everything is read and checked before anything is written.
+namespace {
+
+// Every run's data, read and checked (one world, no run twice, no configuration and seed twice)
+// before anything is written.
+std::vector<RunData> LoadRuns(const ReportOptions& options, app::StageContext& ctx) {
   std::vector<RunData> runs;
   Progress progress("report (reading runs)", options.runs.size(), ctx.progress);
   for (const std::string& dir : options.runs) {
@@ -165,22 +168,29 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
                   std::to_string(runs[i].seed) + " as " + runs[j].dir.string());
     }
   }
-  std::vector<ReferenceRow> reference;
-  std::string reference_note;
-  // The paper's numbers and claims are about its house; other worlds get neither.
-  const bool paper_world = runs.front().world_name == "paper_house";
+  return runs;
+}
+
+// The reference values beside ours (--reference) and the page's note on where they come from.
+// The paper's numbers and claims are about its house; other worlds get neither.
+std::vector<ReferenceRow> LoadReference(const ReportOptions& options, bool paper_world,
+                                        app::StageContext& ctx, std::string* note) {
   if (options.reference == "paper" && !paper_world) {
     ctx.Log("runs are not of paper_house: the paper's Table 4 and claims are left out");
-  } else if (options.reference != "none") {
-    const fs::path csv = options.reference == "paper" ? DataDir() / "paper" / "table4.csv"
-                                                      : fs::path(options.reference);
-    reference = ReadReference(csv);
-    reference_note = options.reference == "paper"
-                         ? "Ashour et al. 2020, Table 4 (one run per utility)"
-                         : csv.string();
+    return {};
   }
-  const std::vector<Group> groups = GroupRuns(runs);
+  if (options.reference == "none") return {};
+  const fs::path csv = options.reference == "paper" ? DataDir() / "paper" / "table4.csv"
+                                                    : fs::path(options.reference);
+  *note = options.reference == "paper" ? "Ashour et al. 2020, Table 4 (one run per utility)"
+                                       : csv.string();
+  return ReadReference(csv);
+}
 
+// The index page's contents: tables, findings, variants and detection, over the runs' groups.
+IndexPage BuildPage(const ReportOptions& options, const std::vector<Group>& groups,
+                    bool paper_world, const std::vector<ReferenceRow>& reference,
+                    const std::string& reference_note, app::StageContext& ctx) {
   IndexPage page;
   page.title =
       options.title.empty() ? "semexp report: " + ctx.run_dir.filename().string() : options.title;
@@ -191,21 +201,22 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
   page.variants = FindVariants(groups, options.baseline);
   page.detection = DetectionAtThresholds(groups);
   for (const Group& g : groups) page.runs.insert(page.runs.end(), g.runs.begin(), g.runs.end());
+  return page;
+}
 
-  StagingDir figures(ctx.run_dir / "figures");
-  page.figures = WriteComparisonFigures(figures.path(), groups, options.classes);
-  for (FigureRef& f : WriteCalibrationFigures(figures.path(), groups)) {
-    page.figures.push_back(std::move(f));
-  }
-  for (FigureRef& f : WriteDetectionFigure(figures.path(), page.detection)) {
-    page.figures.push_back(std::move(f));
-  }
-  if (!options.sweep.empty()) {
-    for (FigureRef& f : WriteSweepFigures(figures.path(), groups, options.sweep)) {
-      page.figures.push_back(std::move(f));
-    }
-  }
-  fs::create_directories(figures.path() / "maps");
+void Append(std::vector<FigureRef>& figures, std::vector<FigureRef> more) {
+  for (FigureRef& f : more) figures.push_back(std::move(f));
+}
+
+// The comparison, calibration, detection and sweep figures and each run's map (Fig. 12) into the
+// staged figures directory `dir`.
+void WriteFigures(const ReportOptions& options, const std::vector<Group>& groups,
+                  const fs::path& dir, IndexPage& page, app::StageContext& ctx) {
+  page.figures = WriteComparisonFigures(dir, groups, options.classes);
+  Append(page.figures, WriteCalibrationFigures(dir, groups));
+  Append(page.figures, WriteDetectionFigure(dir, page.detection));
+  if (!options.sweep.empty()) Append(page.figures, WriteSweepFigures(dir, groups, options.sweep));
+  fs::create_directories(dir / "maps");
   for (const RunData* r : page.runs) {
     const auto map = std::find_if(r->map_figures.begin(), r->map_figures.end(),
                                   [](const fs::path& p) { return p.filename() == "map.png"; });
@@ -213,15 +224,47 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
       ctx.Log(r->dir.string() + ": no figures/map.png (run semexp-render): left out of Fig. 12");
       continue;
     }
-    fs::copy_file(*map, figures.path() / "maps" / MapFileName(*r));
+    fs::copy_file(*map, dir / "maps" / MapFileName(*r));
     page.maps.push_back(
         {r->Label() + ", seed " + std::to_string(r->seed), "figures/maps/" + MapFileName(*r)});
   }
+}
 
+// The files a report writes beside figures/ and viewer/, each listed in run.db when it exists.
+constexpr const char* kReportFiles[] = {
+    "table4.md",   "table4.tex",   "table4.csv",  "label_stability.csv", "findings.csv",
+    "findings.md", "variants.csv", "variants.md", "detection.csv",       "index.html"};
+
+// The tables and the index page; files with nothing to say are removed (an earlier report's
+// are not these runs').
+void WriteTables(const IndexPage& page, const fs::path& dir) {
+  WriteFileAtomic(dir / "table4.md", Table4Markdown(page.table));
+  WriteFileAtomic(dir / "table4.tex", Table4Latex(page.table));
+  WriteFileAtomic(dir / "table4.csv", Table4Csv(page.table));
+  WriteFileAtomic(dir / "label_stability.csv", LabelStabilityCsv(page.runs));
+  WriteOrRemove(dir / "variants.csv", page.variants.empty() ? "" : VariantsCsv(page.variants));
+  WriteOrRemove(dir / "variants.md", page.variants.empty() ? "" : VariantsMarkdown(page.variants));
+  WriteOrRemove(dir / "detection.csv", page.detection.empty() ? "" : DetectionCsv(page.detection));
+  WriteOrRemove(dir / "findings.csv", page.findings.empty() ? "" : FindingsCsv(page.findings));
+  WriteOrRemove(dir / "findings.md", page.findings.empty() ? "" : FindingsMarkdown(page.findings));
+  WriteFileAtomic(dir / "index.html", RenderIndex(page));
+}
+
+}  // namespace
+
+void RunReport(const ReportOptions& options, app::StageContext& ctx) {
+  const std::vector<RunData> runs = LoadRuns(options, ctx);
+  const bool paper_world = runs.front().world_name == "paper_house";
+  std::string reference_note;
+  const std::vector<ReferenceRow> reference =
+      LoadReference(options, paper_world, ctx, &reference_note);
+  const std::vector<Group> groups = GroupRuns(runs);
+  IndexPage page = BuildPage(options, groups, paper_world, reference, reference_note, ctx);
+
+  StagingDir figures(ctx.run_dir / "figures");
+  WriteFigures(options, groups, figures.path(), page, ctx);
   page.map_legend = MapLegend(page.runs);
-  const std::vector<ViewerRun> viewer_runs = StageViewer(page.runs, page.title, ctx.run_dir);
-  page.viewer_runs = viewer_runs.size();
-
+  page.viewer_runs = StageViewer(page.runs, page.title, ctx.run_dir).size();
   for (const RunData& r : runs) {
     const io::RunLayout run(r.dir);
     for (const fs::path& f : {run.db(), run.metrics().iterations_csv()}) {
@@ -229,29 +272,11 @@ void RunReport(const ReportOptions& options, app::StageContext& ctx) {
     }
   }
   figures.Commit();
-  WriteFileAtomic(ctx.run_dir / "table4.md", Table4Markdown(page.table));
-  WriteFileAtomic(ctx.run_dir / "table4.tex", Table4Latex(page.table));
-  WriteFileAtomic(ctx.run_dir / "table4.csv", Table4Csv(page.table));
-  WriteFileAtomic(ctx.run_dir / "label_stability.csv", LabelStabilityCsv(page.runs));
-  WriteOrRemove(ctx.run_dir / "variants.csv", page.variants.empty() ? "" : VariantsCsv(page.variants));
-  WriteOrRemove(ctx.run_dir / "variants.md",
-                page.variants.empty() ? "" : VariantsMarkdown(page.variants));
-  WriteOrRemove(ctx.run_dir / "detection.csv",
-                page.detection.empty() ? "" : DetectionCsv(page.detection));
-  if (!page.findings.empty()) {
-    WriteFileAtomic(ctx.run_dir / "findings.csv", FindingsCsv(page.findings));
-    WriteFileAtomic(ctx.run_dir / "findings.md", FindingsMarkdown(page.findings));
-  } else {  // an earlier report's claims are not these runs'
-    fs::remove(ctx.run_dir / "findings.csv");
-    fs::remove(ctx.run_dir / "findings.md");
-  }
-  WriteFileAtomic(ctx.run_dir / "index.html", RenderIndex(page));
+  WriteTables(page, ctx.run_dir);
   for (const auto& entry : fs::recursive_directory_iterator(figures.target())) {
     if (entry.is_regular_file()) ctx.run->AddArtifact(db::Role::kOut, entry.path());
   }
-  for (const char* f : {"table4.md", "table4.tex", "table4.csv", "label_stability.csv",
-                        "findings.csv", "findings.md", "variants.csv", "variants.md",
-                        "detection.csv", "index.html"}) {
+  for (const char* f : kReportFiles) {
     if (fs::exists(ctx.run_dir / f)) ctx.run->AddArtifact(db::Role::kOut, ctx.run_dir / f);
   }
   ctx.Log("report of " + std::to_string(runs.size()) + " runs (" + std::to_string(groups.size()) +
