@@ -14,6 +14,7 @@
 #include "pipeline/db/database.h"
 #include "pipeline/db/metrics.h"
 #include "pipeline/io/flight.h"
+#include "pipeline/io/run_layout.h"
 #include "pipeline/map/semantic_octree.h"
 #include "pipeline/stages/run_map_states.h"
 
@@ -165,63 +166,46 @@ world::Aabb FinalMapBox(const fs::path& run_dir, const io::Flight& flight) {
   return box;
 }
 
-}  // namespace
-
-void MetricsOptions::Check() const {
-  if (!(thresholds.confidence >= 0 && thresholds.confidence <= 1)) {
-    throw UsageError("--confidence-threshold", "expected a value in [0, 1]");
+// --world, else RUN/world.json when explore wrote one, else none (with a note of what that
+// leaves out).
+std::unique_ptr<world::World> LoadRunWorld(const MetricsOptions& options, const fs::path& path,
+                                           app::StageContext& ctx) {
+  if (!options.world.empty() || fs::exists(path)) {
+    return std::make_unique<world::World>(world::LoadWorld(path));
   }
-  if (thresholds.visits < 1) throw UsageError("--visits-threshold", "expected >= 1");
-  if (thresholds.min_detected_voxels < 1) {
-    throw UsageError("--min-detected-voxels", "expected >= 1");
-  }
+  ctx.Log("no world (" + path.string() +
+          " not found): no ground truth; coverage is over the final map's bounding box, all of "
+          "it counted observable; no objects, label accuracy or IoU");
+  return nullptr;
 }
 
-void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
-  const fs::path flight_dir = ctx.run_dir / "flight";
-  Require(fs::is_directory(flight_dir), flight_dir.string(), "",
-          "not found (run semexp-explore or semexp-simulate first)");
-  const io::Flight flight = io::ReadFlight(flight_dir);
-  Require(!flight.frames.empty(), flight_dir.string(), "", "no frames");
-  const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
-  // The map states are the run's fuse's (its map-state log), on its grid.
-  RunMapStates states(ctx.run_dir, flight);
-  const double resolution = states.header().resolution;
-
-  const fs::path world_path =
-      options.world.empty() ? ctx.run_dir / "world.json" : fs::path(options.world);
-  std::unique_ptr<world::World> world;
-  if (!options.world.empty() || fs::exists(world_path)) {
-    world = std::make_unique<world::World>(world::LoadWorld(world_path));
-  } else {
-    ctx.Log("no world (" + world_path.string() +
-            " not found): no ground truth; coverage is over the final map's bounding box, all of "
-            "it counted observable; no objects, label accuracy or IoU");
-  }
-
-  GroundTruth gt;
-  if (world) {
-    gt = BuildGroundTruth(*world, resolution);
-  } else {
-    gt.grid = VoxelGrid::Of(FinalMapBox(ctx.run_dir, flight), resolution);
-  }
-
-  std::vector<IterationResult> results;
-  std::set<int> classes;
-  if (world) {
-    for (const world::Object& obj : world->objects) classes.insert(obj.class_id);
-  }
-  size_t iterations = 0;  // runs of consecutive frames of one iteration
+// The number of iterations the map-state log will give: runs of consecutive frames of one
+// iteration.
+size_t CountIterations(const io::Flight& flight) {
+  size_t iterations = 0;
   for (size_t i = 0; i < flight.frames.size(); ++i) {
     if (i == 0 || flight.frames[i].iteration != flight.frames[i - 1].iteration) ++iterations;
   }
+  return iterations;
+}
+
+// Every iteration's map state measured; `classes` gains the world's classes and every class
+// with occupied voxels on some state.
+std::vector<IterationResult> MeasureIterations(const MetricsOptions& options, RunMapStates& states,
+                                               size_t iterations, const GroundTruth& gt,
+                                               const world::World* world, std::set<int>& classes,
+                                               app::StageContext& ctx) {
+  if (world != nullptr) {
+    for (const world::Object& obj : world->objects) classes.insert(obj.class_id);
+  }
+  std::vector<IterationResult> results;
   Progress progress("metrics", iterations, ctx.progress);
   states.ForEachIteration([&](int iteration, const map::SemanticOcTree& t) {
     IterationResult r;
     r.iteration = iteration;
-    r.metrics = Measure(t, gt, world.get(), options.thresholds);
+    r.metrics = Measure(t, gt, world, options.thresholds);
     r.coverage_bounds = r.metrics.counts.coverage();
-    if (world && world->coverage_box) {
+    if (world != nullptr && world->coverage_box) {
       r.coverage_box =
           CountVoxels(t, *world->coverage_box, options.thresholds.confidence).coverage();
     }
@@ -233,31 +217,11 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
   });
   progress.Done();
   states.RequireEnd();
-  // "Sufficiently labelled" under the thresholds the sensitivity study covers.
-  std::vector<SufficiencyCell> grid;
-  if (world) {
-    grid = SufficiencyGrid(states.tree(), gt, *world, kSufficiencyConfidences, kSufficiencyVisits,
-                           options.thresholds.min_detected_voxels);
-  }
-  ctx.run->AddArtifact(db::Role::kIn, ctx.run_dir / "map" / "changes.log");
-  ctx.run->AddArtifact(db::Role::kIn, flight_dir / "flight.yaml");
-  if (world) ctx.run->AddArtifact(db::Role::kIn, world_path);
+  return results;
+}
 
-  StagingDir staging(ctx.run_dir / "metrics");
-  WriteCsvs(staging.path(), results, classes, world.get(), labels);
-  if (world) WriteFinalCsvs(staging.path(), results.back().metrics.calibration, grid);
-  db::MetricsTables tables = MetricsRows(results, classes, world.get(), gt);
-  for (const SufficiencyCell& c : grid) {
-    tables.sufficiency.push_back(
-        {c.confidence, c.visits, static_cast<int64_t>(c.sufficiently_labelled)});
-  }
-  db::ReplaceMetrics(*ctx.db, ctx.run->id(), tables);
-  staging.Commit();
-  for (const char* name :
-       {"iterations.csv", "classes.csv", "objects.csv", "calibration.csv", "sufficiency.csv"}) {
-    const fs::path file = ctx.run_dir / "metrics" / name;
-    if (fs::exists(file)) ctx.run->AddArtifact(db::Role::kOut, file);
-  }
+// "measured N iterations: final coverage ...; D objects detected, S sufficiently labelled".
+std::string Summary(const std::vector<IterationResult>& results, const world::World* world) {
   const IterationResult& last = results.back();
   uint64_t detected = 0;
   uint64_t sufficient = 0;
@@ -273,9 +237,71 @@ void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
     std::snprintf(coverage.data(), coverage.size(), ", %.1f %%", 100 * *last.coverage_box);
     coverage_text += coverage.data() + (" (" + world->coverage_box_name + ")");
   }
-  ctx.Log("measured " + std::to_string(results.size()) + " iterations: final coverage " +
-          coverage_text + "; " + std::to_string(detected) + " objects detected, " +
-          std::to_string(sufficient) + " sufficiently labelled");
+  return "measured " + std::to_string(results.size()) + " iterations: final coverage " +
+         coverage_text + "; " + std::to_string(detected) + " objects detected, " +
+         std::to_string(sufficient) + " sufficiently labelled";
+}
+
+}  // namespace
+
+void MetricsOptions::Check() const {
+  if (!(thresholds.confidence >= 0 && thresholds.confidence <= 1)) {
+    throw UsageError("--confidence-threshold", "expected a value in [0, 1]");
+  }
+  if (thresholds.visits < 1) throw UsageError("--visits-threshold", "expected >= 1");
+  if (thresholds.min_detected_voxels < 1) {
+    throw UsageError("--min-detected-voxels", "expected >= 1");
+  }
+}
+
+void RunMetrics(const MetricsOptions& options, app::StageContext& ctx) {
+  const io::RunLayout run(ctx.run_dir);
+  Require(fs::is_directory(run.flight()), run.flight().string(), "",
+          "not found (run semexp-explore or semexp-simulate first)");
+  const io::Flight flight = io::ReadFlight(run.flight());
+  Require(!flight.frames.empty(), run.flight().string(), "", "no frames");
+  const LabelSet labels = LabelSet::LoadNamed(flight.label_set);
+  // The map states are the run's fuse's (its map-state log), on its grid.
+  RunMapStates states(ctx.run_dir, flight);
+  const double resolution = states.header().resolution;
+  const fs::path world_path = options.world.empty() ? run.world() : fs::path(options.world);
+  const std::unique_ptr<world::World> world = LoadRunWorld(options, world_path, ctx);
+  GroundTruth gt;
+  if (world) {
+    gt = BuildGroundTruth(*world, resolution);
+  } else {
+    gt.grid = VoxelGrid::Of(FinalMapBox(ctx.run_dir, flight), resolution);
+  }
+
+  std::set<int> classes;
+  const std::vector<IterationResult> results =
+      MeasureIterations(options, states, CountIterations(flight), gt, world.get(), classes, ctx);
+  // "Sufficiently labelled" under the thresholds the sensitivity study covers.
+  std::vector<SufficiencyCell> grid;
+  if (world) {
+    grid = SufficiencyGrid(states.tree(), gt, *world, kSufficiencyConfidences, kSufficiencyVisits,
+                           options.thresholds.min_detected_voxels);
+  }
+  ctx.run->AddArtifact(db::Role::kIn, run.map().changes_log());
+  ctx.run->AddArtifact(db::Role::kIn, run.flight_yaml());
+  if (world) ctx.run->AddArtifact(db::Role::kIn, world_path);
+
+  StagingDir staging(run.metrics().dir());
+  WriteCsvs(staging.path(), results, classes, world.get(), labels);
+  if (world) WriteFinalCsvs(staging.path(), results.back().metrics.calibration, grid);
+  db::MetricsTables tables = MetricsRows(results, classes, world.get(), gt);
+  for (const SufficiencyCell& c : grid) {
+    tables.sufficiency.push_back(
+        {c.confidence, c.visits, static_cast<int64_t>(c.sufficiently_labelled)});
+  }
+  db::ReplaceMetrics(*ctx.db, ctx.run->id(), tables);
+  staging.Commit();
+  for (const char* name :
+       {"iterations.csv", "classes.csv", "objects.csv", "calibration.csv", "sufficiency.csv"}) {
+    const fs::path file = run.metrics().dir() / name;
+    if (fs::exists(file)) ctx.run->AddArtifact(db::Role::kOut, file);
+  }
+  ctx.Log(Summary(results, world.get()));
 }
 
 }  // namespace semexp::stages
