@@ -78,6 +78,66 @@ std::string RunName(const fs::path& run_dir) {
   return p.filename().string();
 }
 
+// The box one camera frames for every figure: the final map's occupied voxels and, with the
+// path, every viewpoint and its arrow, so snapshots compare. `diagonal` (out) scales the path.
+Bounds SceneBounds(const map::SemanticOcTree& final_map, const io::Flight& flight, bool path,
+                   double* diagonal) {
+  Bounds bounds = OccupiedBounds(final_map);
+  if (path) {
+    for (const io::FlightFrame& f : flight.frames) bounds.Extend(f.T_W_C.translation());
+  }
+  *diagonal = std::max(bounds.diagonal(), 1e-3);
+  if (path) {
+    for (const io::FlightFrame& f : flight.frames) {
+      bounds.Extend(f.T_W_C * Eigen::Vector3d(0, 0, kArrowLength * *diagonal));
+    }
+  }
+  return bounds;
+}
+
+// The flown path and viewpoints up to the figure's last iteration.
+TriangleSoup PathAndViewpoints(const io::Flight& flight, int last_iteration, double diagonal) {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Transform> poses;
+  for (const io::FlightFrame& f : flight.frames) {
+    if (f.iteration > last_iteration) break;
+    points.push_back(f.T_W_C.translation());
+    poses.push_back(f.T_W_C);
+  }
+  TriangleSoup soup = PathSoup(points, kPathThickness * diagonal, kPathColor);
+  soup.Append(
+      ViewpointSoup(poses, kArrowLength * diagonal, kArrowThickness * diagonal, kViewpointColor));
+  return soup;
+}
+
+// The plots into the staged figures directory; an error names the file where it would have been
+// published, not the staging directory.
+void WritePlots(const std::vector<plot::Plot>& plots, const StagingDir& staging) {
+  for (const plot::Plot& p : plots) {
+    try {
+      plot::WritePlot(io::FiguresLayout(staging.path()).plots(), p);
+    } catch (const Error& e) {
+      std::string file = e.file();
+      const std::string staged = staging.path().string();
+      if (file.rfind(staged, 0) == 0) file = staging.target().string() + file.substr(staged.size());
+      throw Error(file, e.field(), e.message());
+    }
+  }
+}
+
+// The report viewer's data files into `dir`, with the world's objects when the run has a world.
+void WriteViewer(const io::RunLayout& run, const io::Flight& flight, const LabelSet& labels,
+                 app::StageContext& ctx, const fs::path& dir) {
+  std::optional<world::World> world;
+  if (fs::is_regular_file(run.world())) world = world::LoadWorld(run.world());
+  const ViewerDataSizes sizes =
+      WriteViewerData(run.dir(), flight, labels, world ? &*world : nullptr, *ctx.db, dir);
+  ctx.Log("viewer data: " + std::to_string(sizes.voxels) + " voxels, " +
+          std::to_string(sizes.events) + " state changes, " + std::to_string(sizes.history_rows) +
+          " history rows (" + std::to_string((sizes.map_bytes + 512) / 1024) + " + " +
+          std::to_string((sizes.history_bytes + 512) / 1024) + " KiB)");
+}
+
 }  // namespace
 
 void RenderOptions::Check() const {
@@ -103,21 +163,11 @@ void RunRender(const RenderOptions& options, app::StageContext& ctx) {
   std::optional<RunMetrics> metrics;
   if (options.plots) metrics = ReadRunMetrics(*ctx.db, run.db());
 
-  // One camera for every figure: the final map and the whole path, so snapshots
-  // compare.
   std::unique_ptr<map::SemanticOcTree> final_map = io::ReadSemanticTree(map_path);
-  Bounds bounds = OccupiedBounds(*final_map);
-  if (options.path) {
-    for (const io::FlightFrame& f : flight.frames) bounds.Extend(f.T_W_C.translation());
-  }
-  const double diagonal = std::max(bounds.diagonal(), 1e-3);
-  if (options.path) {
-    for (const io::FlightFrame& f : flight.frames) {
-      bounds.Extend(f.T_W_C * Eigen::Vector3d(0, 0, kArrowLength * diagonal));
-    }
-  }
-  const FigureView view = FrameBox(options.view, bounds, options.width, options.height);
-
+  double diagonal = 0;
+  const FigureView view =
+      FrameBox(options.view, SceneBounds(*final_map, flight, options.path, &diagonal),
+               options.width, options.height);
   StagingDir staging(run.figures().dir());
   Renderer renderer(options.width, options.height);
   Progress progress("render", figures.size(), ctx.progress);
@@ -125,18 +175,7 @@ void RunRender(const RenderOptions& options, app::StageContext& ctx) {
     std::unique_ptr<map::SemanticOcTree> tree =
         figure.map == map_path ? std::move(final_map) : io::ReadSemanticTree(figure.map);
     TriangleSoup soup = MapSoup(*tree, labels);
-    if (options.path) {
-      std::vector<Eigen::Vector3d> points;
-      std::vector<Transform> poses;
-      for (const io::FlightFrame& f : flight.frames) {
-        if (f.iteration > figure.last_iteration) break;
-        points.push_back(f.T_W_C.translation());
-        poses.push_back(f.T_W_C);
-      }
-      soup.Append(PathSoup(points, kPathThickness * diagonal, kPathColor));
-      soup.Append(ViewpointSoup(poses, kArrowLength * diagonal, kArrowThickness * diagonal,
-                                kViewpointColor));
-    }
+    if (options.path) soup.Append(PathAndViewpoints(flight, figure.last_iteration, diagonal));
     renderer.SetScene(soup);
     const RenderedView rendered =
         renderer.Render(view.camera, view.T_W_C, view.near_clip, view.far_clip);
@@ -148,30 +187,9 @@ void RunRender(const RenderOptions& options, app::StageContext& ctx) {
   std::vector<plot::Plot> plots;
   if (metrics) {
     plots = RunPlots(*metrics, labels, RunName(ctx.run_dir));
-    for (const plot::Plot& p : plots) {
-      try {
-        plot::WritePlot(io::FiguresLayout(staging.path()).plots(), p);
-      } catch (const Error& e) {
-        // Name the file where it would have been published, not the staging directory.
-        std::string file = e.file();
-        const std::string staged = staging.path().string();
-        if (file.rfind(staged, 0) == 0) {
-          file = staging.target().string() + file.substr(staged.size());
-        }
-        throw Error(file, e.field(), e.message());
-      }
-    }
+    WritePlots(plots, staging);
   }
-  if (options.viewer) {
-    std::optional<world::World> world;
-    if (fs::is_regular_file(run.world())) world = world::LoadWorld(run.world());
-    const ViewerDataSizes sizes = WriteViewerData(ctx.run_dir, flight, labels,
-                                                  world ? &*world : nullptr, *ctx.db, staging.path());
-    ctx.Log("viewer data: " + std::to_string(sizes.voxels) + " voxels, " +
-            std::to_string(sizes.events) + " state changes, " + std::to_string(sizes.history_rows) +
-            " history rows (" + std::to_string((sizes.map_bytes + 512) / 1024) + " + " +
-            std::to_string((sizes.history_bytes + 512) / 1024) + " KiB)");
-  }
+  if (options.viewer) WriteViewer(run, flight, labels, ctx, staging.path());
   staging.Commit();
   ctx.run->AddArtifact(db::Role::kIn, run.flight_yaml());
   ctx.run->AddOutputsUnder(run.figures().dir());
