@@ -109,15 +109,13 @@ Part ReadPart(const Reader& r, const json& node, const std::string& path, const 
   return part;
 }
 
-}  // namespace
-
-World LoadWorld(const fs::path& path) {
+// The file's JSON; a parse error names the byte.
+json ParseWorldJson(const fs::path& path) {
   const std::string file = path.string();
   std::ifstream in(path);
   Require(in.good(), file, "", "cannot open world file");
-  json root;
   try {
-    root = json::parse(in);
+    return json::parse(in);
   } catch (const json::parse_error& e) {
     throw Error(file, "byte " + std::to_string(e.byte),
                 "JSON parse error (truncated or malformed)");
@@ -128,6 +126,46 @@ World LoadWorld(const fs::path& path) {
     throw Error(file, "",
                 "JSON parse error: " + (tag == std::string::npos ? what : what.substr(tag + 2)));
   }
+}
+
+// {min: [x, y, z], max: [x, y, z]} at `name`, with max > min on every axis.
+Aabb ReadBox(const Reader& r, const json& node, const std::string& name) {
+  Aabb box;
+  box.min = r.Vector(r.Field(node, name, "min"), name + ".min");
+  box.max = r.Vector(r.Field(node, name, "max"), name + ".max");
+  Require((box.max.array() > box.min.array()).all(), r.file(), name,
+          "expected max > min on every axis");
+  return box;
+}
+
+// objects[i]: a unique name (`names` collects them), a class of `labels`, its parts.
+Object ReadObject(const Reader& r, const json& node, size_t i, const LabelSet& labels,
+                  const std::string& label_set, const fs::path& dir, std::set<std::string>& names) {
+  const std::string opath = "objects[" + std::to_string(i) + "]";
+  Object object;
+  object.name = r.String(node, opath, "name");
+  Require(!object.name.empty() && names.insert(object.name).second, r.file(), opath + ".name",
+          "expected a unique, non-empty name");
+  object.class_name = r.String(node, opath, "class");
+  const auto class_id = labels.Find(object.class_name);
+  Require(class_id.has_value(), r.file(), opath + ".class",
+          "unknown class '" + object.class_name + "' (not in label set " + label_set + ")");
+  object.class_id = *class_id;
+  object.instance_id = static_cast<int>(i) + 1;
+  const json& parts = r.Field(node, opath, "parts");
+  Require(parts.is_array() && !parts.empty(), r.file(), opath + ".parts",
+          "expected a non-empty array");
+  for (size_t k = 0; k < parts.size(); ++k) {
+    object.parts.push_back(ReadPart(r, parts[k], opath + ".parts[" + std::to_string(k) + "]", dir));
+  }
+  return object;
+}
+
+}  // namespace
+
+World LoadWorld(const fs::path& path) {
+  const std::string file = path.string();
+  const json root = ParseWorldJson(path);
   const Reader r(file);
   World world;
   world.file = path;
@@ -143,20 +181,10 @@ World LoadWorld(const fs::path& path) {
       throw Error(file, "label_set", e.what());
     }
   }();
-
-  const json& bounds = r.Field(root, "", "bounds");
-  world.bounds.min = r.Vector(r.Field(bounds, "bounds", "min"), "bounds.min");
-  world.bounds.max = r.Vector(r.Field(bounds, "bounds", "max"), "bounds.max");
-  Require((world.bounds.max.array() > world.bounds.min.array()).all(), file, "bounds",
-          "expected max > min on every axis");
+  world.bounds = ReadBox(r, r.Field(root, "", "bounds"), "bounds");
   if (root.contains("coverage_box")) {
     const json& box = root["coverage_box"];
-    Aabb coverage;
-    coverage.min = r.Vector(r.Field(box, "coverage_box", "min"), "coverage_box.min");
-    coverage.max = r.Vector(r.Field(box, "coverage_box", "max"), "coverage_box.max");
-    Require((coverage.max.array() > coverage.min.array()).all(), file, "coverage_box",
-            "expected max > min on every axis");
-    world.coverage_box = coverage;
+    world.coverage_box = ReadBox(r, box, "coverage_box");
     world.coverage_box_name = r.String(box, "coverage_box", "name");
     Require(!world.coverage_box_name.empty(), file, "coverage_box.name", "expected a name");
   }
@@ -171,25 +199,8 @@ World LoadWorld(const fs::path& path) {
   Require(objects.is_array() && !objects.empty(), file, "objects", "expected a non-empty array");
   std::set<std::string> names;
   for (size_t i = 0; i < objects.size(); ++i) {
-    const std::string opath = "objects[" + std::to_string(i) + "]";
-    Object object;
-    object.name = r.String(objects[i], opath, "name");
-    Require(!object.name.empty() && names.insert(object.name).second, file, opath + ".name",
-            "expected a unique, non-empty name");
-    object.class_name = r.String(objects[i], opath, "class");
-    const auto class_id = labels.Find(object.class_name);
-    Require(class_id.has_value(), file, opath + ".class",
-            "unknown class '" + object.class_name + "' (not in label set " + world.label_set + ")");
-    object.class_id = *class_id;
-    object.instance_id = static_cast<int>(i) + 1;
-    const json& parts = r.Field(objects[i], opath, "parts");
-    Require(parts.is_array() && !parts.empty(), file, opath + ".parts",
-            "expected a non-empty array");
-    for (size_t k = 0; k < parts.size(); ++k) {
-      object.parts.push_back(
-          ReadPart(r, parts[k], opath + ".parts[" + std::to_string(k) + "]", path.parent_path()));
-    }
-    world.objects.push_back(std::move(object));
+    world.objects.push_back(
+        ReadObject(r, objects[i], i, labels, world.label_set, path.parent_path(), names));
   }
   Require(world.objects.size() < 65535, file, "objects", "too many objects for 16-bit instances");
   const int inside = world.ObjectAt(world.start_position);
