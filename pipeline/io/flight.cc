@@ -113,11 +113,8 @@ std::string Shortest(double value) {
   return {buf.data(), result.ptr};
 }
 
-}  // namespace
-
-Flight ReadFlight(const fs::path& dir) {
-  Flight flight;
-  flight.dir = dir;
+// flight.yaml, parsed; a parse error names the line.
+YAML::Node LoadFlightYaml(const fs::path& dir) {
   const fs::path yaml_path = dir / "flight.yaml";
   const std::string yaml_file = yaml_path.string();
   Require(
@@ -131,6 +128,71 @@ Flight ReadFlight(const fs::path& dir) {
     throw Error(yaml_file, "line " + std::to_string(e.mark.line + 1), "YAML parse error: " + e.msg);
   }
   Require(root.IsMap(), yaml_file, "", "expected a YAML mapping");
+  return root;
+}
+
+// The frames depth.txt lists, each its own iteration until iterations.txt says otherwise.
+std::vector<FlightFrame> ReadFrames(const fs::path& dir) {
+  std::vector<FlightFrame> frames;
+  for (const auto& e : ReadListing(dir / "depth.txt")) {
+    FlightFrame frame;
+    frame.timestamp = e.timestamp;
+    frame.time = e.time;
+    frame.iteration = static_cast<int>(frames.size());
+    frames.push_back(frame);
+  }
+  Require(!frames.empty(), (dir / "depth.txt").string(), "", "flight has no frames");
+  return frames;
+}
+
+// groundtruth.txt: one pose per frame, at the frame's stamp.
+void ReadPoses(const fs::path& dir, std::vector<FlightFrame>& frames) {
+  const fs::path path = dir / "groundtruth.txt";
+  const auto poses = ReadTumTrajectory(path);
+  Require(poses.size() == frames.size(), path.string(), "",
+          "has " + std::to_string(poses.size()) + " poses for " + std::to_string(frames.size()) +
+              " frames");
+  for (size_t i = 0; i < poses.size(); ++i) {
+    Require(poses[i].timestamp == frames[i].timestamp, path.string(),
+            "pose " + std::to_string(i) + " timestamp",
+            "expected " + frames[i].timestamp + ", got " + poses[i].timestamp);
+    frames[i].T_W_C = poses[i].T_W_C;
+  }
+}
+
+// The file flight.yaml's 'iterations' names: "timestamp iteration" lines, one per frame, never
+// decreasing along the flight.
+void ReadIterations(const fs::path& path, std::vector<FlightFrame>& frames) {
+  std::ifstream in(path);
+  Require(in.good(), path.string(), "", "cannot open (named by flight.yaml 'iterations')");
+  std::map<std::string, int> by_stamp;
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    std::istringstream ss(line);
+    std::string stamp;
+    if (!(ss >> stamp) || stamp[0] == '#') continue;
+    int iteration = -1;
+    Require(static_cast<bool>(ss >> iteration) && iteration >= 0, path.string(),
+            "line " + std::to_string(line_no),
+            "expected 'timestamp iteration' with iteration >= 0");
+    by_stamp[stamp] = iteration;
+  }
+  int previous = 0;
+  for (auto& frame : frames) {
+    auto it = by_stamp.find(frame.timestamp);
+    Require(it != by_stamp.end(), path.string(), frame.timestamp, "frame has no iteration");
+    Require(it->second >= previous, path.string(), frame.timestamp, "iterations must not decrease");
+    frame.iteration = previous = it->second;
+  }
+}
+
+}  // namespace
+
+Flight ReadFlight(const fs::path& dir) {
+  Flight flight;
+  flight.dir = dir;
+  const std::string yaml_file = (dir / "flight.yaml").string();
+  const YAML::Node root = LoadFlightYaml(dir);
   const auto format = YamlField<std::string>(root["format"], yaml_file, "format");
   Require(format == kFormat, yaml_file, "format",
           std::string("expected '") + kFormat + "', got '" + format + "'");
@@ -140,58 +202,17 @@ Flight ReadFlight(const fs::path& dir) {
   if (root["world"]) flight.world = YamlField<std::string>(root["world"], yaml_file, "world");
 
   // depth.txt defines the frames; every other listing must name the same stamps.
-  for (const auto& e : ReadListing(dir / "depth.txt")) {
-    FlightFrame frame;
-    frame.timestamp = e.timestamp;
-    frame.time = e.time;
-    frame.iteration = static_cast<int>(flight.frames.size());
-    flight.frames.push_back(frame);
-  }
-  Require(!flight.frames.empty(), (dir / "depth.txt").string(), "", "flight has no frames");
+  flight.frames = ReadFrames(dir);
   CheckListing(dir, "depth.txt", "depth", flight.frames);
   CheckListing(dir, "rgb.txt", "rgb", flight.frames);
-
-  const auto poses = ReadTumTrajectory(dir / "groundtruth.txt");
-  Require(poses.size() == flight.frames.size(), (dir / "groundtruth.txt").string(), "",
-          "has " + std::to_string(poses.size()) + " poses for " +
-              std::to_string(flight.frames.size()) + " frames");
-  for (size_t i = 0; i < poses.size(); ++i) {
-    Require(poses[i].timestamp == flight.frames[i].timestamp, (dir / "groundtruth.txt").string(),
-            "pose " + std::to_string(i) + " timestamp",
-            "expected " + flight.frames[i].timestamp + ", got " + poses[i].timestamp);
-    flight.frames[i].T_W_C = poses[i].T_W_C;
-  }
-
+  ReadPoses(dir, flight.frames);
   flight.has_labels = fs::exists(dir / "labels.txt");
   if (flight.has_labels) CheckListing(dir, "labels.txt", "labels", flight.frames);
   flight.has_instances = fs::exists(dir / "instances.txt");
   if (flight.has_instances) CheckListing(dir, "instances.txt", "instances", flight.frames);
-
   if (root["iterations"]) {
     const auto name = YamlField<std::string>(root["iterations"], yaml_file, "iterations");
-    const fs::path path = dir / name;
-    std::ifstream in(path);
-    Require(in.good(), path.string(), "", "cannot open (named by flight.yaml 'iterations')");
-    std::map<std::string, int> by_stamp;
-    std::string line;
-    for (int line_no = 1; std::getline(in, line); ++line_no) {
-      std::istringstream ss(line);
-      std::string stamp;
-      if (!(ss >> stamp) || stamp[0] == '#') continue;
-      int iteration = -1;
-      Require(static_cast<bool>(ss >> iteration) && iteration >= 0, path.string(),
-              "line " + std::to_string(line_no),
-              "expected 'timestamp iteration' with iteration >= 0");
-      by_stamp[stamp] = iteration;
-    }
-    int previous = 0;
-    for (auto& frame : flight.frames) {
-      auto it = by_stamp.find(frame.timestamp);
-      Require(it != by_stamp.end(), path.string(), frame.timestamp, "frame has no iteration");
-      Require(it->second >= previous, path.string(), frame.timestamp,
-              "iterations must not decrease");
-      frame.iteration = previous = it->second;
-    }
+    ReadIterations(dir / name, flight.frames);
     flight.has_iterations = true;
   }
   return flight;
