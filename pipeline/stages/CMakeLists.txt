@@ -31,5 +31,5 @@ semexp_stage_body(map_record SOURCES map_record.cc
 semexp_stage_body(report SOURCES report.cc LIBS semexp_report semexp_stage_map_record semexp_render)
 semexp_stage_body(audit SOURCES audit.cc audit_voxel.cc audit_flips.cc audit_object.cc
   LIBS semexp_audit semexp_stage_map_record)
-semexp_stage_body(experiment SOURCES experiment.cc
+semexp_stage_body(experiment SOURCES experiment.cc experiment_command.cc
   LIBS yaml-cpp nlohmann_json::nlohmann_json)
