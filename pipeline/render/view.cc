@@ -4,11 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "pipeline/core/error.h"
-
 namespace semexp::render {
 
-FigureView FrameBox(const std::string& view, const Bounds& box_in, int width, int height) {
+FigureView FrameBox(CameraPlacement placement, const Bounds& box_in, int width, int height) {
   constexpr double kDeg = std::numbers::pi / 180.0;
   Bounds box = box_in;
   if (box.empty()) {
@@ -18,19 +16,17 @@ FigureView FrameBox(const std::string& view, const Bounds& box_in, int width, in
   Eigen::Vector3d forward;
   Eigen::Vector3d right;
   double hfov = 0;
-  if (view == "oblique") {
+  if (placement == CameraPlacement::kOblique) {
     const double down = 50 * kDeg;
     const double azimuth = 45 * kDeg;  // looking towards +x +y
     forward = Eigen::Vector3d(std::cos(azimuth) * std::cos(down),
                               std::sin(azimuth) * std::cos(down), -std::sin(down));
     right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
     hfov = 45 * kDeg;
-  } else if (view == "top") {
+  } else {
     forward = -Eigen::Vector3d::UnitZ();
     right = Eigen::Vector3d::UnitX();
     hfov = 10 * kDeg;
-  } else {
-    throw UsageError("--view", "expected oblique or top, got '" + view + "'");
   }
   FigureView out;
   out.camera = PinholeCamera::FromHorizontalFov(width, height, hfov);

@@ -3,7 +3,6 @@
 // Where the figures' virtual camera stands: a view that frames an axis-aligned
 // box.
 #include <Eigen/Core>
-#include <string>
 
 #include "pipeline/core/camera.h"
 #include "pipeline/core/pose.h"
@@ -32,12 +31,15 @@ struct FigureView {
   double far_clip = 100.0;                  // metres along the optical axis
 };
 
-// "oblique": from above the box's (min x, min y) corner, 50° down, 45°
-// horizontal field of view; "top": straight down from high above the centre
-// (image up = world +y, right = +x) with a 10° field of view, nearly
-// orthographic. Either way the camera looks at the box centre and stands as
-// close as keeps all 8 corners inside the image with a small margin. An empty
-// box frames the unit cube at the origin. Throws UsageError for another `view`.
-FigureView FrameBox(const std::string& view, const Bounds& box, int width, int height);
+// Where the figures' camera looks from.
+enum class CameraPlacement {
+  kOblique,  // from above the box's (min x, min y) corner, 50° down, 45° horizontal field of view
+  kTop,  // straight down from high above the centre (image up = world +y, right = +x), 10° field
+         // of view, nearly orthographic
+};
+
+// The camera of `placement`, looking at the box centre and standing as close as keeps all 8
+// corners inside the image with a small margin. An empty box frames the unit cube at the origin.
+FigureView FrameBox(CameraPlacement placement, const Bounds& box, int width, int height);
 
 }  // namespace semexp::render

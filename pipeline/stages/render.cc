@@ -141,9 +141,6 @@ void WriteViewer(const io::RunLayout& run, const io::Flight& flight, const Label
 }  // namespace
 
 void RenderOptions::Check() const {
-  if (view != "oblique" && view != "top") {
-    throw UsageError("--view", "expected oblique or top, got '" + view + "'");
-  }
   if (width < 16 || width > 8192) throw UsageError("--width", "expected 16..8192");
   if (height < 16 || height > 8192) throw UsageError("--height", "expected 16..8192");
 }

@@ -1,9 +1,12 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pipeline/core/image.h"
 #include "pipeline/render/renderer.h"
+#include "pipeline/render/view.h"
 
 namespace semexp::app {
 struct StageContext;
@@ -11,13 +14,17 @@ struct StageContext;
 
 namespace semexp::stages {
 
+// --view's names.
+inline const std::vector<std::pair<std::string, render::CameraPlacement>> kCameraPlacementNames = {
+    {"oblique", render::CameraPlacement::kOblique}, {"top", render::CameraPlacement::kTop}};
+
 // Options of semexp-render (schemas/figures.md).
 struct RenderOptions {
-  std::string view = "oblique";  // oblique | top: where the virtual camera stands
-  int width = 1600;              // image width in pixels
-  int height = 1200;             // image height in pixels
-  bool snapshots = true;         // also render every RUN/map/snapshots/iter_NNNN.ot
-  bool path = true;              // draw the flown path and the viewpoint arrows
+  render::CameraPlacement view = render::CameraPlacement::kOblique;  // --view oblique | top
+  int width = 1600;                                                  // image width in pixels
+  int height = 1200;                                                 // image height in pixels
+  bool snapshots = true;  // also render every RUN/map/snapshots/iter_NNNN.ot
+  bool path = true;       // draw the flown path and the viewpoint arrows
   // Also plot run.db's metrics (coverage, voxel types, classes) into figures/plots/ with
   // gnuplot; needs semexp-metrics to have run.
   bool plots = true;

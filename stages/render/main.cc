@@ -1,4 +1,5 @@
 // semexp-render: map snapshots as figures (docs/architecture.md).
+#include "pipeline/app/cli.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/render.h"
 
@@ -8,8 +9,8 @@ int main(int argc, char** argv) {
                            "Render RUN/map/map.ot and its snapshots with the flown path and "
                            "viewpoints into RUN/figures/*.png, and plot the run's metrics.");
   CLI::App& cli = stage.cli();
-  cli.add_option("--view", opts.view, "Virtual camera: oblique | top")
-      ->check(CLI::IsMember({"oblique", "top"}));
+  semexp::app::AddChoice(cli, "--view", opts.view, semexp::stages::kCameraPlacementNames,
+                         "Virtual camera: oblique | top");
   cli.add_option("--width", opts.width, "Image width in pixels");
   cli.add_option("--height", opts.height, "Image height in pixels");
   cli.add_option("--snapshots", opts.snapshots, "Also render map/snapshots/*.ot (true|false)");

@@ -114,8 +114,9 @@ TEST(FrameBox, KeepsEveryCornerInsideTheImage) {
   Bounds box;
   box.Extend(Eigen::Vector3d(-3, -1, 0));
   box.Extend(Eigen::Vector3d(4, 5, 2.5));
-  for (const char* name : {"oblique", "top"}) {
-    const FigureView view = FrameBox(name, box, 400, 300);
+  for (const CameraPlacement placement : {CameraPlacement::kOblique, CameraPlacement::kTop}) {
+    const char* name = placement == CameraPlacement::kTop ? "top" : "oblique";
+    const FigureView view = FrameBox(placement, box, 400, 300);
     const Transform T_C_W = view.T_W_C.inverse();
     double max_x = 0;
     double max_y = 0;
@@ -139,10 +140,9 @@ TEST(FrameBox, KeepsEveryCornerInsideTheImage) {
   }
   // Top view: image right = world +x, image down = world -y, looking straight
   // down.
-  const FigureView top = FrameBox("top", box, 400, 300);
+  const FigureView top = FrameBox(CameraPlacement::kTop, box, 400, 300);
   EXPECT_NEAR((top.T_W_C.linear().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 0, 1e-12);
   EXPECT_NEAR((top.T_W_C.linear().col(0) - Eigen::Vector3d(1, 0, 0)).norm(), 0, 1e-12);
-  EXPECT_THROW(FrameBox("side", box, 400, 300), Error);
 }
 
 TEST(RenderMap, OneVoxelSeenFromAboveHasItsDepthAndClassHue) {
@@ -155,7 +155,7 @@ TEST(RenderMap, OneVoxelSeenFromAboveHasItsDepthAndClassHue) {
   Bounds box;
   box.Extend(centre - Eigen::Vector3d::Constant(4 * res));
   box.Extend(centre + Eigen::Vector3d::Constant(4 * res));
-  const FigureView view = FrameBox("top", box, 160, 120);
+  const FigureView view = FrameBox(CameraPlacement::kTop, box, 160, 120);
   Renderer renderer(160, 120);
   renderer.SetScene(MapSoup(tree, labels));
   const RenderedView out = renderer.Render(view.camera, view.T_W_C, view.near_clip, view.far_clip);

@@ -250,6 +250,10 @@ TEST(RenderStageErrors, MissingMapIsOneLineError) {
   EXPECT_FALSE(fs::exists(run / "figures"));
   const CommandResult bad = RunStage("semexp-render", "--run " + run.string() + " --width 3");
   EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  const CommandResult side = RunStage("semexp-render", "--run " + run.string() + " --view side");
+  EXPECT_EQ(side.exit_code, 2) << side.err;
+  EXPECT_EQ(testing::CountLines(side.err), 1) << side.err;
+  EXPECT_NE(side.err.find("--view: side not in {oblique,top}"), std::string::npos) << side.err;
 }
 
 }  // namespace
