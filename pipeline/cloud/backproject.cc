@@ -23,9 +23,6 @@ void RequireSize(const ImageT& image, int channels, const PinholeCamera& camera,
 }  // namespace
 
 void AnnotateOptions::Check() const {
-  if (far != "carve" && far != "drop") {
-    throw UsageError("--far", "expected carve or drop, got '" + far + "'");
-  }
   // Finer than a millimetre would only copy the cloud (and overflow voxel keys far out).
   if (!std::isfinite(downsample) ||
       !(downsample == 0 || (downsample >= 0.001 && downsample <= 10))) {
@@ -51,7 +48,7 @@ AnnotatedCloud Backproject(const PinholeCamera& camera, const Transform& T_W_C,
   cloud.T_W_C = T_W_C;
   cloud.has_topk = topk;
   cloud.points.reserve(depth.data.size());
-  const bool carve = options.CarveFar();
+  const bool carve = options.far == FarPoints::kCarve;
   // p_W = R (z · ray_C) + t with ray_C = ((u - cx) / fx, (v - cy) / fy, 1): the world-frame ray
   // is linear in the pixel, so each pixel costs a few multiply-adds (in double, then rounded).
   const Eigen::Matrix3d R = T_W_C.rotation();

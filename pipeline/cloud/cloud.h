@@ -36,16 +36,17 @@ struct AnnotatedCloud {
 };
 
 // Options of semexp-annotate. Ranges come from the flight's camera (flight.yaml min/max_range).
+// Depth beyond max_range: kCarve keeps the point with label 0 and confidence 0, so fusion can
+// carve free space along the ray up to max range (as OctoMap's insertPointCloud with maxrange
+// does); kDrop drops it. Depth 0 and depth < min_range are always dropped.
+enum class FarPoints { kCarve, kDrop };
+
 struct AnnotateOptions {
-  // Depth beyond max_range: "carve" keeps the point with label 0 and confidence 0, so fusion can
-  // carve free space along the ray up to max range (as OctoMap's insertPointCloud with maxrange
-  // does); "drop" drops it. Depth 0 and depth < min_range are always dropped.
-  std::string far = "carve";
+  FarPoints far = FarPoints::kCarve;
   // Label-safe voxel downsampling: voxel edge in metres, 0 = off (see VoxelDownsample).
   double downsample = 0;
 
-  bool CarveFar() const { return far == "carve"; }
-  // Throws UsageError naming the option (--far, --downsample).
+  // Throws UsageError naming the option (--downsample).
   void Check() const;
 };
 

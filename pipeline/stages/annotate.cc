@@ -15,12 +15,7 @@ namespace semexp::stages {
 
 using namespace semexp::cloud;  // the algorithms this stage runs
 
-void AnnotateOptions::Check() const {
-  cloud.Check();
-  if (pcd_data != "binary_compressed" && pcd_data != "binary") {
-    throw UsageError("--pcd-data", "expected binary_compressed or binary, got '" + pcd_data + "'");
-  }
-}
+void AnnotateOptions::Check() const { cloud.Check(); }
 
 namespace {
 
@@ -65,7 +60,7 @@ void RunAnnotate(const AnnotateOptions& options, app::StageContext& ctx) {
   const PinholeCamera& camera = flight.camera;
   StagingDir staging(run.clouds());
   Progress progress("annotate", flight.frames.size(), ctx.progress);
-  io::CloudWriter writer(labels, options.Data());
+  io::CloudWriter writer(labels, options.pcd_data);
   size_t points = 0;
   for (size_t i = 0; i < flight.frames.size(); ++i) {
     const std::string& ts = flight.frames[i].timestamp;

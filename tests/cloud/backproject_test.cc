@@ -139,7 +139,7 @@ TEST(Backproject, CarvesFarPointsWithoutLabelByDefault) {
 
 TEST(Backproject, DropsFarPointsWhenAsked) {
   AnnotateOptions drop;
-  drop.far = "drop";
+  drop.far = FarPoints::kDrop;
   const AnnotatedCloud cloud =
       Backproject(SmallCamera(), Transform::Identity(), RangeDepth(), nullptr, drop);
   ASSERT_EQ(cloud.points.size(), 3U);
@@ -187,13 +187,6 @@ TEST(Backproject, RejectsImagesOfAnotherSize) {
 TEST(AnnotateOptions, CheckNamesTheOption) {
   EXPECT_NO_THROW(AnnotateOptions{}.Check());
   AnnotateOptions o;
-  o.far = "sideways";
-  try {
-    o.Check();
-    FAIL();
-  } catch (const UsageError& e) {
-    EXPECT_EQ(e.field(), "--far");
-  }
   for (double bad : {-1.0, 0.0001, 11.0, std::nan("")}) {
     o = AnnotateOptions{};
     o.downsample = bad;
@@ -205,7 +198,7 @@ TEST(AnnotateOptions, CheckNamesTheOption) {
     }
   }
   o = AnnotateOptions{};
-  o.far = "drop";
+  o.far = FarPoints::kDrop;
   o.downsample = 0.15;
   EXPECT_NO_THROW(o.Check());
 }
