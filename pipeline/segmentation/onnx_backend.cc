@@ -55,14 +55,8 @@ void OnnxOptions::Check() const {
     if (!std::isfinite(m)) throw UsageError("--mean", "expected finite values");
   }
   if (!std::isfinite(scale) || scale <= 0) throw UsageError("--scale", "expected a number > 0");
-  if (channel_order != "bgr" && channel_order != "rgb") {
-    throw UsageError("--channel-order", "expected bgr or rgb");
-  }
   if (num_classes < 0 || num_classes > 255) {
     throw UsageError("--num-classes", "expected 0 (the label set's size) or 1..255");
-  }
-  if (output != "logits" && output != "probabilities") {
-    throw UsageError("--output", "expected logits or probabilities");
   }
 }
 
@@ -104,7 +98,7 @@ FrameSegmentation OnnxSegmenter::Segment(const ImageU8& rgb) {
   const std::string& file = o.model;
   cv::Mat image(rgb.height, rgb.width, CV_8UC3, const_cast<uint8_t*>(rgb.data.data()));
   cv::Mat input;
-  if (o.channel_order == "bgr") {
+  if (o.channel_order == ChannelOrder::kBgr) {
     cv::cvtColor(image, input, cv::COLOR_RGB2BGR);
   } else {
     input = image;
@@ -133,7 +127,7 @@ FrameSegmentation OnnxSegmenter::Segment(const ImageU8& rgb) {
   const int out_w = scores.size[3];
   const size_t plane = static_cast<size_t>(out_h) * out_w;
   const float* s = scores.ptr<float>();
-  const bool logits = o.output == "logits";
+  const bool logits = o.output == ScoreKind::kLogits;
 
   std::vector<TopScores> top(plane);
   for (int c = 0; c < classes; ++c) {

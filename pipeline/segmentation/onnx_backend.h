@@ -9,6 +9,11 @@
 
 namespace semexp::segmentation {
 
+// The channel order the model expects its input in.
+enum class ChannelOrder { kBgr, kRgb };
+// What the model's output channels are: logits (a softmax is applied) or probabilities.
+enum class ScoreKind { kLogits, kProbabilities };
+
 // Options of the onnx backend: PSPNet-style pre-processing (the authors' semantic_cloud ran
 // PSPNet-ResNet50 on ADE20K at 473 × 473 with the Caffe BGR mean and a softmax).
 struct OnnxOptions {
@@ -16,9 +21,9 @@ struct OnnxOptions {
   int input_size = 473;  // --input-size: square network input; 0 = the image's own size
   std::vector<double> mean = {104.007, 116.669, 122.679};  // --mean, in the model's channel order
   double scale = 1.0;                 // --scale: input = (pixel - mean) × scale
-  std::string channel_order = "bgr";  // --channel-order: bgr | rgb, what the model expects
-  int num_classes = 0;            // --num-classes: classes the model must give; 0 = the label set's
-  std::string output = "logits";  // --output: logits (softmax applied) | probabilities
+  ChannelOrder channel_order = ChannelOrder::kBgr;  // --channel-order: what the model expects
+  int num_classes = 0;  // --num-classes: classes the model must give; 0 = the label set's
+  ScoreKind output = ScoreKind::kLogits;  // --output: logits (softmax applied) | probabilities
 
   // Throws UsageError naming the option.
   void Check() const;

@@ -3,6 +3,7 @@
 #include <memory>
 #include <vector>
 
+#include "pipeline/app/cli.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/fs.h"
@@ -111,18 +112,18 @@ fs::path PrecomputedDir(const SegmentOptions& o, const app::StageContext& ctx) {
 std::unique_ptr<FrameBackend> MakeBackend(const SegmentOptions& o, const app::StageContext& ctx,
                                           const io::Flight& flight, const LabelSet& labels,
                                           std::vector<fs::path>& read) {
-  if (o.backend == "synthetic") {
+  if (o.backend == SegmentBackend::kSynthetic) {
     auto backend = std::make_unique<SyntheticBackend>(o, flight, labels);
     read.push_back(o.noise_model);
     read.push_back(flight.dir / "labels.txt");
     return backend;
   }
-  if (o.backend == "onnx") {
+  if (o.backend == SegmentBackend::kOnnx) {
     auto backend = std::make_unique<OnnxBackend>(o, flight, labels);
     read.push_back(o.onnx.model);
     return backend;
   }
-  if (o.backend == "precomputed") {
+  if (o.backend == SegmentBackend::kPrecomputed) {
     return std::make_unique<PrecomputedBackend>(PrecomputedDir(o, ctx), flight, labels);
   }
   return nullptr;
@@ -131,18 +132,14 @@ std::unique_ptr<FrameBackend> MakeBackend(const SegmentOptions& o, const app::St
 }  // namespace
 
 void SegmentOptions::Check() const {
-  if (backend != "synthetic" && backend != "onnx" && backend != "precomputed" &&
-      backend != "none") {
-    throw UsageError("--backend", "expected synthetic, onnx, precomputed or none");
-  }
-  if (backend == "onnx" && onnx.model.empty()) {
+  if (backend == SegmentBackend::kOnnx && onnx.model.empty()) {
     throw UsageError("--model", "is required with --backend onnx");
   }
   // An option of another backend means the user meant that backend: say so, do not ignore it.
-  if (backend != "onnx" && !onnx.model.empty()) {
+  if (backend != SegmentBackend::kOnnx && !onnx.model.empty()) {
     throw UsageError("--model", "is only used with --backend onnx");
   }
-  if (backend != "precomputed" && !input.empty()) {
+  if (backend != SegmentBackend::kPrecomputed && !input.empty()) {
     throw UsageError("--input", "is only used with --backend precomputed");
   }
   if (noise_model.empty()) throw UsageError("--noise-model", "expected a file");
@@ -162,7 +159,7 @@ void RunSegment(const SegmentOptions& o, app::StageContext& ctx) {
   const fs::path seg_dir = io::RunLayout(ctx.run_dir).segmentation();
   StagingDir staging(seg_dir);
   io::SegmentationInfo info;
-  info.backend = o.backend;
+  info.backend = app::ChoiceName(kSegmentBackendNames, o.backend);
   info.label_set = flight.label_set;
   info.has_images = backend != nullptr;
   info.has_topk = backend != nullptr && backend->HasTopk();
@@ -183,7 +180,7 @@ void RunSegment(const SegmentOptions& o, app::StageContext& ctx) {
   for (const fs::path& file : read) ctx.run->AddArtifact(db::Role::kIn, file);
   tx.Commit();
   ctx.run->AddOutputsUnder(seg_dir);
-  ctx.Log("segmented " + std::to_string(flight.frames.size()) + " frames (" + o.backend +
+  ctx.Log("segmented " + std::to_string(flight.frames.size()) + " frames (" + info.backend +
           ") into " + seg_dir.string());
 }
 

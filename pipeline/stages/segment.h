@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pipeline/segmentation/noise_model.h"
 #include "pipeline/segmentation/onnx_backend.h"
@@ -12,9 +14,25 @@ struct StageContext;
 
 namespace semexp::stages {
 
+// Where the labels come from: the synthetic noise model over ground-truth labels, an ONNX model,
+// precomputed images, or nowhere (geometry only).
+enum class SegmentBackend { kSynthetic, kOnnx, kPrecomputed, kNone };
+
+// The command line's names of --backend, --channel-order and --output.
+inline const std::vector<std::pair<std::string, SegmentBackend>> kSegmentBackendNames = {
+    {"synthetic", SegmentBackend::kSynthetic},
+    {"onnx", SegmentBackend::kOnnx},
+    {"precomputed", SegmentBackend::kPrecomputed},
+    {"none", SegmentBackend::kNone}};
+inline const std::vector<std::pair<std::string, segmentation::ChannelOrder>> kChannelOrderNames = {
+    {"bgr", segmentation::ChannelOrder::kBgr}, {"rgb", segmentation::ChannelOrder::kRgb}};
+inline const std::vector<std::pair<std::string, segmentation::ScoreKind>> kScoreKindNames = {
+    {"logits", segmentation::ScoreKind::kLogits},
+    {"probabilities", segmentation::ScoreKind::kProbabilities}};
+
 // Options of semexp-segment (schemas/segmentation.md).
 struct SegmentOptions {
-  std::string backend = "synthetic";  // synthetic | onnx | precomputed | none
+  SegmentBackend backend = SegmentBackend::kSynthetic;
   uint64_t seed = 1;                  // synthetic: mixed with each frame's timestamp
   std::string noise_model = segmentation::DefaultNoiseModelPath();  // synthetic: the noise model YAML
   std::string

@@ -1,4 +1,5 @@
 // semexp-segment: per-frame labels, confidences and top-k classes for a flight (docs/architecture.md).
+#include "pipeline/app/cli.h"
 #include "pipeline/app/stage.h"
 #include "pipeline/stages/segment.h"
 
@@ -9,10 +10,9 @@ int main(int argc, char** argv) {
                            "labels, confidences and top-3 classes (synthetic noise "
                            "model, ONNX model, precomputed images, or none).");
   CLI::App& cli = stage.cli();
-  cli.add_option("--backend", opts.backend,
-                 "synthetic (from ground-truth labels) | onnx (--model) | precomputed (--input) "
-                 "| none (no labels)")
-      ->check(CLI::IsMember({"synthetic", "onnx", "precomputed", "none"}));
+  semexp::app::AddChoice(cli, "--backend", opts.backend, semexp::stages::kSegmentBackendNames,
+                         "synthetic (from ground-truth labels) | onnx (--model) | precomputed "
+                         "(--input) | none (no labels)");
   cli.add_option("--seed", opts.seed, "synthetic: seed, mixed with each frame's timestamp");
   cli.add_option("--noise-model", opts.noise_model, "synthetic: noise model YAML");
   cli.add_option("--input", opts.input,
@@ -25,14 +25,13 @@ int main(int argc, char** argv) {
       ->expected(3)
       ->delimiter(',');
   cli.add_option("--scale", opts.onnx.scale, "onnx: input = (pixel - mean) * scale");
-  cli.add_option("--channel-order", opts.onnx.channel_order,
-                 "onnx: channel order the model expects")
-      ->check(CLI::IsMember({"bgr", "rgb"}));
+  semexp::app::AddChoice(cli, "--channel-order", opts.onnx.channel_order,
+                         semexp::stages::kChannelOrderNames,
+                         "onnx: channel order the model expects");
   cli.add_option("--num-classes", opts.onnx.num_classes,
                  "onnx: classes the model must output; 0 = the label set's size");
-  cli.add_option("--output", opts.onnx.output,
-                 "onnx: the model gives logits (softmax applied) or probabilities")
-      ->check(CLI::IsMember({"logits", "probabilities"}));
+  semexp::app::AddChoice(cli, "--output", opts.onnx.output, semexp::stages::kScoreKindNames,
+                         "onnx: the model gives logits (softmax applied) or probabilities");
   return stage.Main(
       argc, argv, [&] { opts.Check(); },
       [&](semexp::app::StageContext& ctx) { semexp::stages::RunSegment(opts, ctx); });

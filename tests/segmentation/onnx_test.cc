@@ -87,7 +87,7 @@ TEST_F(SegmentOnnx, RgbOrderAndScale) {
   OnnxOptions o;
   o.model = model150;
   o.input_size = 0;
-  o.channel_order = "rgb";
+  o.channel_order = ChannelOrder::kRgb;
   o.scale = 0.5;
   OnnxSegmenter seg(o, "ade20k150", 150);
   const FrameSegmentation f = seg.Segment(HalfRedHalfGreen());
@@ -121,7 +121,7 @@ TEST_F(SegmentOnnx, ProbabilityOutputMatchesLogitsWithSoftmax) {
   o.input_size = 0;
   const FrameSegmentation logits = OnnxSegmenter(o, "ade20k150", 150).Segment(HalfRedHalfGreen());
   o.model = MakeModel(dir, "soft150.onnx", "--classes 150 --softmax");
-  o.output = "probabilities";
+  o.output = ScoreKind::kProbabilities;
   const FrameSegmentation probs = OnnxSegmenter(o, "ade20k150", 150).Segment(HalfRedHalfGreen());
   EXPECT_EQ(probs.labels.data, logits.labels.data);
   EXPECT_EQ(probs.topk_class.data, logits.topk_class.data);
@@ -133,7 +133,7 @@ TEST_F(SegmentOnnx, ProbabilityOutputMatchesLogitsWithSoftmax) {
 TEST_F(SegmentOnnx, LogitsGivenAsProbabilitiesAreRefused) {
   OnnxOptions o;
   o.model = model150;
-  o.output = "probabilities";
+  o.output = ScoreKind::kProbabilities;
   OnnxSegmenter seg(o, "ade20k150", 150);
   try {
     seg.Segment(HalfRedHalfGreen());
@@ -208,12 +208,6 @@ TEST(SegmentOnnxOptions, CheckNamesTheOption) {
   o = OnnxOptions();
   o.input_size = 3;
   EXPECT_EQ(field_of(o), "--input-size");
-  o = OnnxOptions();
-  o.channel_order = "bgra";
-  EXPECT_EQ(field_of(o), "--channel-order");
-  o = OnnxOptions();
-  o.output = "softmax";
-  EXPECT_EQ(field_of(o), "--output");
 }
 
 }  // namespace

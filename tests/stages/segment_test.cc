@@ -437,6 +437,12 @@ const BadInput kBadInputs[] = {
      2, "", "--mean"},
     {"zero_scale", [](const Fixture&) { return std::string("--backend onnx --model m --scale 0"); },
      2, "", "--scale: expected a number > 0"},
+    {"unknown_channel_order",
+     [](const Fixture&) { return std::string("--backend onnx --model m --channel-order bgra"); }, 2,
+     "", "--channel-order: bgra not in {bgr,rgb}"},
+    {"unknown_output",
+     [](const Fixture&) { return std::string("--backend onnx --model m --output softmax"); }, 2, "",
+     "--output: softmax not in {logits,probabilities}"},
 };
 
 class SegmentBadInput : public ::testing::TestWithParam<BadInput> {};
