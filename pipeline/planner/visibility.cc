@@ -9,21 +9,6 @@
 
 namespace semexp::planner {
 
-std::optional<Evaluator> ParseEvaluator(const std::string& name) {
-  if (name == "raycast") return Evaluator::kRaycast;
-  if (name == "exhaustive") return Evaluator::kExhaustive;
-  return std::nullopt;
-}
-
-Evaluator EvaluatorFromName(const std::string& name) {
-  const std::optional<Evaluator> evaluator = ParseEvaluator(name);
-  if (!evaluator) {
-    throw UsageError("--evaluator",
-                     "unknown evaluator '" + name + "'; expected raycast or exhaustive");
-  }
-  return *evaluator;
-}
-
 const char* EvaluatorName(Evaluator evaluator) {
   return evaluator == Evaluator::kRaycast ? "raycast" : "exhaustive";
 }

@@ -15,10 +15,7 @@ namespace semexp::planner {
 
 enum class Evaluator { kRaycast, kExhaustive };
 
-// "raycast" | "exhaustive".
-std::optional<Evaluator> ParseEvaluator(const std::string& name);
-// As ParseEvaluator, throwing UsageError("--evaluator", ...).
-Evaluator EvaluatorFromName(const std::string& name);
+// "raycast" | "exhaustive", for messages and test names.
 const char* EvaluatorName(Evaluator evaluator);
 
 // Either gain evaluator behind one call. With `threads` > 1 ForEachVisible spreads views over

@@ -181,8 +181,7 @@ class Exploration {
         tree_(options_.integrator.resolution),
         integrator_(tree_, options_.integrator),
         // The planner's copy of the map, built once and updated with each frame's changes.
-        visibility_(tree_, world_.bounds, options_.view, EvaluatorFromName(options_.evaluator), {},
-                    options_.threads),
+        visibility_(tree_, world_.bounds, options_.view, options_.evaluator, {}, options_.threads),
         staging_(ctx_.run_dir / "flight"),
         published_(PublisherOf(options_, tree_, integrator_, ctx_)),
         writer_(staging_.path(), MakeHeader(camera_, world_)),

@@ -25,9 +25,6 @@ void ExploreOptions::Check() {
                          "' (volumetric, pure_entropy, average_entropy, "
                          "occlusion_aware, unobserved_voxels, svv, svoi, svoi_person)");
   }
-  if (!ParseEvaluator(evaluator)) {
-    throw UsageError("--evaluator", "expected raycast or exhaustive, got '" + evaluator + "'");
-  }
   if (iterations < 0) throw UsageError("--iterations", "expected >= 0");
   if (spin_steps < 1) throw UsageError("--spin-steps", "expected >= 1");
   if (spin_levels < 1 || spin_levels > 10) throw UsageError("--spin-levels", "expected 1 to 10");
@@ -119,7 +116,8 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
       ->delimiter(',');
   cli.add_option("--iterations", o.iterations, "Planning iterations after the take-off turn");
   cli.add_option("--seed", o.seed, "The run's seed (planner sampling)");
-  cli.add_option("--evaluator", o.evaluator, "Gain evaluator: raycast | exhaustive");
+  app::AddChoice(cli, "--evaluator", o.evaluator, kEvaluatorNames,
+                 "Gain evaluator: raycast | exhaustive");
   cli.add_option("--hfov-view", o.view.hfov_deg, "Planner view: horizontal FOV (degrees)");
   cli.add_option("--vfov-view", o.view.vfov_deg, "Planner view: vertical FOV (degrees)");
   cli.add_option("--gain-range", o.view.range, "Planner view: gain range (m)");

@@ -25,6 +25,10 @@ class App;
 
 namespace semexp::stages {
 
+// --evaluator's names.
+inline const std::vector<std::pair<std::string, planner::Evaluator>> kEvaluatorNames = {
+    {"raycast", planner::Evaluator::kRaycast}, {"exhaustive", planner::Evaluator::kExhaustive}};
+
 // The fusion of the map semexp-explore --publish-map publishes.
 enum class MapFusion { kLoop, kMax, kBayes };
 
@@ -36,7 +40,7 @@ struct ExploreOptions {
   std::vector<std::string> interest;   // SVOI interest classes by name (empty = all)
   int iterations = 120;                // planning iterations after the take-off turn
   uint64_t seed = 1;                   // the run's one seed: planner samples (per iteration)
-  std::string evaluator = "raycast";   // gain evaluator: raycast | exhaustive
+  planner::Evaluator evaluator = planner::Evaluator::kRaycast;  // --evaluator raycast | exhaustive
   planner::ViewModel view;                      // frustum and gain range
   planner::UtilityParams utility_params;        // α, β, thresholds, λ (interest set from `interest`)
   planner::PlannerOptions planner;              // RRT sizes, edge length, collision box

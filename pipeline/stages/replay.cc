@@ -213,8 +213,7 @@ void RunReplay(const ReplayOptions& options, app::StageContext& ctx) {
   const map::SemanticOcTree& tree = states.tree();
   const Rrt rrt(tree, world.bounds, explore.planner);
   // The planner's copy of the map, built once and updated with each frame's changes.
-  Visibility visibility(tree, world.bounds, explore.view, EvaluatorFromName(explore.evaluator), {},
-                        explore.threads);
+  Visibility visibility(tree, world.bounds, explore.view, explore.evaluator, {}, explore.threads);
   const RunMapStates::OnFrame update = [&visibility](const std::vector<map::NodeChange>& c) {
     visibility.Update(c);
   };

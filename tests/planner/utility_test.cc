@@ -98,12 +98,6 @@ TEST(UtilityParams, CheckNamesTheOption) {
   EXPECT_EQ(UsageErrorOf([&] { p.Check(); }).field(), "--interest");
 }
 
-TEST(ParseEvaluator, Names) {
-  EXPECT_EQ(ParseEvaluator("raycast"), Evaluator::kRaycast);
-  EXPECT_EQ(ParseEvaluator("exhaustive"), Evaluator::kExhaustive);
-  EXPECT_EQ(UsageErrorOf([] { EvaluatorFromName("fast"); }).field(), "--evaluator");
-}
-
 TEST(Entropy, NatsWithTheMaximumAtOneHalf) {
   EXPECT_DOUBLE_EQ(Entropy(0.5), std::numbers::ln2);
   EXPECT_EQ(Entropy(0), 0);

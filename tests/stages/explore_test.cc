@@ -435,6 +435,11 @@ TEST(Explore, BadInputIsRefusedBeforeAnyWork) {
       RunStage("semexp-explore", base + (dir / "a").string() + " --utility curiosity");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--utility: unknown utility 'curiosity'"), std::string::npos) << r.err;
+  r = RunStage("semexp-explore", base + (dir / "a").string() + " --evaluator fast");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--evaluator: fast not in {raycast,exhaustive}"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "a" / "flight"));
   r = RunStage("semexp-explore",
                base + (dir / "b").string() + " --utility svoi --interest person,unicorn");
   EXPECT_EQ(r.exit_code, 2);
