@@ -51,78 +51,68 @@ std::optional<double> ExpectedCalibrationError(const Calibration& bins) {
   return gap / static_cast<double>(voxels);
 }
 
-MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
-                   const world::World* world, const Thresholds& thresholds) {
-  MapMetrics m;
-  const VoxelGrid& grid = gt.grid;
-  const bool has_truth = world != nullptr;
-  const size_t num_objects = has_truth ? world->objects.size() : 0;
-  m.objects.resize(num_objects);
-  for (size_t o = 0; o < num_objects; ++o) {
-    m.objects[o].surface_voxels = gt.object_surface_voxels[o];
-  }
-  uint64_t known_observable = 0;
-  uint64_t surface_labelled = 0;
-  uint64_t surface_correct = 0;
-  const uint64_t n = grid.size();
-  for (uint64_t i = 0; i < n; ++i) {
-    const std::vector<uint32_t> surface =
-        has_truth ? gt.SurfaceObjects(i) : std::vector<uint32_t>{};
-    // Each truth class once per voxel (a voxel on two chairs is one chair voxel).
-    std::vector<int> truth_classes;
-    for (uint32_t o : surface) {
-      const int c = world->objects[o].class_id;
-      bool seen = false;
-      for (int t : truth_classes) seen = seen || t == c;
-      if (!seen) {
-        truth_classes.push_back(c);
-        ++m.classes[c].truth_voxels;
-      }
-    }
-    const bool observable = gt.observable.empty() || gt.observable[i] != 0;
-    const map::SemanticOcTreeNode* node = NodeAt(tree, grid, i);
-    if (node == nullptr) {
-      ++m.counts.unknown;
-      continue;
-    }
-    if (observable) ++known_observable;
-    if (!tree.isNodeOccupied(node)) {
-      ++m.counts.free;
-      continue;
-    }
-    if (node->label == 0) {
-      ++m.counts.occupied_unlabelled;
-      continue;
-    }
-    // Compared in float, the node's precision: a stored 0.7F is >= 0.7.
-    const bool confident_conf = node->confidence >= static_cast<float>(thresholds.confidence);
-    ++(confident_conf ? m.counts.occupied_high_confidence : m.counts.occupied_low_confidence);
-    const int cls = static_cast<int>(node->label) - 1;
-    ClassMetrics& cm = m.classes[cls];
-    ++cm.occupied_voxels;
-    bool correct = false;
-    for (int t : truth_classes) correct = correct || t == cls;
-    if (correct) ++cm.intersection;
-    if (!surface.empty()) {
-      ++surface_labelled;
-      surface_correct += correct ? 1 : 0;
-      CalibrationBin& bin = m.calibration[static_cast<size_t>(CalibrationBinOf(node->confidence))];
-      ++bin.voxels;
-      bin.confidence_sum += static_cast<double>(node->confidence);
-      bin.correct += correct ? 1 : 0;
-    }
-    const bool confident = Confident(node->confidence, static_cast<int>(node->visits),
-                                     thresholds.confidence, thresholds.visits);
-    for (uint32_t o : surface) {
-      if (world->objects[o].class_id != cls) continue;
-      ++m.objects[o].occupied_with_class;
-      m.objects[o].confident += confident ? 1 : 0;
+namespace {
+
+// Measure's counts over surface voxels, for the label accuracy.
+struct SurfaceTally {
+  uint64_t labelled = 0;
+  uint64_t correct = 0;
+};
+
+// Each truth class of the objects on a voxel once (a voxel on two chairs is one chair voxel),
+// counted as that class's truth voxel.
+std::vector<int> TruthClasses(const std::vector<uint32_t>& surface, const world::World* world,
+                              MapMetrics& m) {
+  std::vector<int> truth_classes;
+  for (uint32_t o : surface) {
+    const int c = world->objects[o].class_id;
+    bool seen = false;
+    for (int t : truth_classes) seen = seen || t == c;
+    if (!seen) {
+      truth_classes.push_back(c);
+      ++m.classes[c].truth_voxels;
     }
   }
-  const uint64_t observable_total = gt.observable.empty() ? n : gt.observable_count;
-  m.coverage_observable = Fraction(known_observable, observable_total);
-  if (has_truth && surface_labelled > 0) {
-    m.label_accuracy = Fraction(surface_correct, surface_labelled);
+  return truth_classes;
+}
+
+// An occupied voxel whose node has a class: confidence counts, its class's intersection, the
+// calibration bins and accuracy when it lies on a surface, and the objects of its class there.
+void AddLabelledVoxel(const map::SemanticOcTreeNode& node, const std::vector<uint32_t>& surface,
+                      const std::vector<int>& truth_classes, const world::World* world,
+                      const Thresholds& thresholds, MapMetrics& m, SurfaceTally& tally) {
+  // Compared in float, the node's precision: a stored 0.7F is >= 0.7.
+  const bool confident_conf = node.confidence >= static_cast<float>(thresholds.confidence);
+  ++(confident_conf ? m.counts.occupied_high_confidence : m.counts.occupied_low_confidence);
+  const int cls = static_cast<int>(node.label) - 1;
+  ClassMetrics& cm = m.classes[cls];
+  ++cm.occupied_voxels;
+  bool correct = false;
+  for (int t : truth_classes) correct = correct || t == cls;
+  if (correct) ++cm.intersection;
+  if (!surface.empty()) {
+    ++tally.labelled;
+    tally.correct += correct ? 1 : 0;
+    CalibrationBin& bin = m.calibration[static_cast<size_t>(CalibrationBinOf(node.confidence))];
+    ++bin.voxels;
+    bin.confidence_sum += static_cast<double>(node.confidence);
+    bin.correct += correct ? 1 : 0;
+  }
+  const bool confident = Confident(node.confidence, static_cast<int>(node.visits),
+                                   thresholds.confidence, thresholds.visits);
+  for (uint32_t o : surface) {
+    if (world->objects[o].class_id != cls) continue;
+    ++m.objects[o].occupied_with_class;
+    m.objects[o].confident += confident ? 1 : 0;
+  }
+}
+
+// The ratios from the counts: label accuracy and ECE (with truth), IoU per class, and each
+// object's detection and sufficiency.
+void FinishMetrics(bool has_truth, const SurfaceTally& tally, const Thresholds& thresholds,
+                   MapMetrics& m) {
+  if (has_truth && tally.labelled > 0) {
+    m.label_accuracy = Fraction(tally.correct, tally.labelled);
     m.ece = ExpectedCalibrationError(m.calibration);
   }
   for (auto& [cls, cm] : m.classes) {
@@ -134,6 +124,45 @@ MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
     om.sufficiently_labelled =
         Sufficient(om.occupied_with_class, om.confident, thresholds.min_detected_voxels);
   }
+}
+
+}  // namespace
+
+MapMetrics Measure(const map::SemanticOcTree& tree, const GroundTruth& gt,
+                   const world::World* world, const Thresholds& thresholds) {
+  MapMetrics m;
+  const VoxelGrid& grid = gt.grid;
+  const bool has_truth = world != nullptr;
+  const size_t num_objects = has_truth ? world->objects.size() : 0;
+  m.objects.resize(num_objects);
+  for (size_t o = 0; o < num_objects; ++o) {
+    m.objects[o].surface_voxels = gt.object_surface_voxels[o];
+  }
+  uint64_t known_observable = 0;
+  SurfaceTally tally;
+  const uint64_t n = grid.size();
+  for (uint64_t i = 0; i < n; ++i) {
+    const std::vector<uint32_t> surface =
+        has_truth ? gt.SurfaceObjects(i) : std::vector<uint32_t>{};
+    const std::vector<int> truth_classes = TruthClasses(surface, world, m);
+    const bool observable = gt.observable.empty() || gt.observable[i] != 0;
+    const map::SemanticOcTreeNode* node = NodeAt(tree, grid, i);
+    if (node == nullptr) {
+      ++m.counts.unknown;
+      continue;
+    }
+    if (observable) ++known_observable;
+    if (!tree.isNodeOccupied(node)) {
+      ++m.counts.free;
+    } else if (node->label == 0) {
+      ++m.counts.occupied_unlabelled;
+    } else {
+      AddLabelledVoxel(*node, surface, truth_classes, world, thresholds, m, tally);
+    }
+  }
+  const uint64_t observable_total = gt.observable.empty() ? n : gt.observable_count;
+  m.coverage_observable = Fraction(known_observable, observable_total);
+  FinishMetrics(has_truth, tally, thresholds, m);
   return m;
 }
 
