@@ -102,48 +102,81 @@ MeanSeries MeanOverRuns(const Group& group,
   return m;
 }
 
+namespace {
+
+// Fig. 13 and 15: coverage vs iteration per group (`all`: also the groups with an object of
+// interest).
+void WriteCoveragePlot(const std::filesystem::path& dir, const std::vector<Group>& groups,
+                       const std::string& name, const std::string& title, bool all) {
+  plot::Plot p;
+  p.name = name;
+  p.title = title;
+  p.xlabel = "iteration";
+  p.ylabel = "volumetric coverage (%)";
+  p.ymin = 0;
+  p.ymax = 100;
+  for (const Group& g : groups) {
+    if (all || !HasInterest(g))
+      p.series.push_back(SeriesOf(g, MeanOverRuns(g, CoveragePercent, nullptr), 100.0));
+  }
+  plot::WritePlot(dir, p);
+}
+
+// Fig. 14 and 16: occupied voxels of class `cls` vs iteration per group.
+void WriteClassPlot(const std::filesystem::path& dir, const std::vector<Group>& groups,
+                    const std::string& name, const std::string& cls, bool all) {
+  plot::Plot p;
+  p.name = name;
+  p.title = "Voxels labelled " + cls;
+  p.xlabel = "iteration";
+  p.ylabel = "occupied voxels of class " + cls;
+  p.ymin = 0;
+  p.key = "top left";
+  for (const Group& g : groups) {
+    if (all || !HasInterest(g)) {
+      p.series.push_back(SeriesOf(g, MeanOverRuns(g, ClassVoxels, &cls), HUGE_VAL));
+    }
+  }
+  plot::WritePlot(dir, p);
+}
+
+// Fig. 15 and 16, for the groups with objects of interest: coverage of every group, and each
+// interest class's voxels.
+void WriteInterestFigures(const std::filesystem::path& dir, const std::vector<Group>& groups,
+                          const std::string& coverage_of, const std::string& band,
+                          std::vector<FigureRef>& out) {
+  WriteCoveragePlot(dir, groups, "fig15_coverage_interest",
+                    "Volumetric coverage (with objects of interest)", true);
+  out.push_back({"Fig. 15", "fig15_coverage_interest",
+                 "Volumetric coverage of " + coverage_of +
+                     " vs iteration, all configurations including those with an object of "
+                     "interest." +
+                     band});
+  std::set<std::string> interest;
+  for (const Group& g : groups)
+    interest.insert(g.runs.front()->interest.begin(), g.runs.front()->interest.end());
+  for (const std::string& cls : interest) {
+    const std::string name = "fig16_" + Slug(cls);
+    WriteClassPlot(dir, groups, name, cls, true);
+    out.push_back({"Fig. 16", name,
+                   "Occupied voxels of the object of interest (" + cls +
+                       ") vs iteration, all configurations." + band});
+  }
+}
+
+}  // namespace
+
 std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
                                               const std::vector<Group>& groups,
                                               const std::vector<std::string>& classes) {
   std::vector<FigureRef> out;
-  const bool any_interest = std::any_of(groups.begin(), groups.end(), HasInterest);
   const std::string coverage_of =
       groups.empty() ? "the bounds box" : groups.front().runs.front()->CoverageName();
   const bool several_seeds =
       std::any_of(groups.begin(), groups.end(), [](const Group& g) { return g.runs.size() > 1; });
   const std::string band = several_seeds ? " Bands: 95 % interval over seeds." : "";
 
-  auto coverage_plot = [&](const std::string& name, const std::string& title, bool all) {
-    plot::Plot p;
-    p.name = name;
-    p.title = title;
-    p.xlabel = "iteration";
-    p.ylabel = "volumetric coverage (%)";
-    p.ymin = 0;
-    p.ymax = 100;
-    for (const Group& g : groups) {
-      if (all || !HasInterest(g))
-        p.series.push_back(SeriesOf(g, MeanOverRuns(g, CoveragePercent, nullptr), 100.0));
-    }
-    plot::WritePlot(dir, p);
-  };
-  auto class_plot = [&](const std::string& name, const std::string& cls, bool all) {
-    plot::Plot p;
-    p.name = name;
-    p.title = "Voxels labelled " + cls;
-    p.xlabel = "iteration";
-    p.ylabel = "occupied voxels of class " + cls;
-    p.ymin = 0;
-    p.key = "top left";
-    for (const Group& g : groups) {
-      if (all || !HasInterest(g)) {
-        p.series.push_back(SeriesOf(g, MeanOverRuns(g, ClassVoxels, &cls), HUGE_VAL));
-      }
-    }
-    plot::WritePlot(dir, p);
-  };
-
-  coverage_plot("fig13_coverage", "Volumetric coverage", false);
+  WriteCoveragePlot(dir, groups, "fig13_coverage", "Volumetric coverage", false);
   out.push_back({"Fig. 13", "fig13_coverage",
                  "Volumetric coverage of " + coverage_of +
                      " vs iteration, every configuration without an object of interest." +
@@ -151,28 +184,12 @@ std::vector<FigureRef> WriteComparisonFigures(const std::filesystem::path& dir,
   const char* panel = "abcdefghijklmnopqrstuvwxyz";
   for (size_t c = 0; c < classes.size(); ++c) {
     const std::string name = "fig14" + std::string(1, panel[c % 26]) + "_" + Slug(classes[c]);
-    class_plot(name, classes[c], false);
+    WriteClassPlot(dir, groups, name, classes[c], false);
     out.push_back({"Fig. 14" + std::string(1, panel[c % 26]), name,
                    "Occupied voxels fused to class " + classes[c] + " vs iteration." + band});
   }
-  if (any_interest) {
-    coverage_plot("fig15_coverage_interest", "Volumetric coverage (with objects of interest)",
-                  true);
-    out.push_back({"Fig. 15", "fig15_coverage_interest",
-                   "Volumetric coverage of " + coverage_of +
-                       " vs iteration, all configurations including those with an object of "
-                       "interest." +
-                       band});
-    std::set<std::string> interest;
-    for (const Group& g : groups)
-      interest.insert(g.runs.front()->interest.begin(), g.runs.front()->interest.end());
-    for (const std::string& cls : interest) {
-      const std::string name = "fig16_" + Slug(cls);
-      class_plot(name, cls, true);
-      out.push_back({"Fig. 16", name,
-                     "Occupied voxels of the object of interest (" + cls +
-                         ") vs iteration, all configurations." + band});
-    }
+  if (std::any_of(groups.begin(), groups.end(), HasInterest)) {
+    WriteInterestFigures(dir, groups, coverage_of, band, out);
   }
   return out;
 }
