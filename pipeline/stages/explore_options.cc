@@ -104,7 +104,10 @@ void ResolveInterest(ExploreOptions& options, const LabelSet& labels) {
   }
 }
 
-void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
+namespace {
+
+// The world, the utility and the run's name, iterations, seed and gain evaluator.
+void AddRunOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--world", o.world, "World JSON (data/worlds/*.json)")->required();
   cli.add_option("--utility", o.utility,
                  "volumetric | pure_entropy | average_entropy | occlusion_aware | "
@@ -118,6 +121,10 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--seed", o.seed, "The run's seed (planner sampling)");
   app::AddChoice(cli, "--evaluator", o.evaluator, kEvaluatorNames,
                  "Gain evaluator: raycast | exhaustive");
+}
+
+// The planner's view, the utilities' parameters and the RRT.
+void AddPlannerOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--hfov-view", o.view.hfov_deg, "Planner view: horizontal FOV (degrees)");
   cli.add_option("--vfov-view", o.view.vfov_deg, "Planner view: vertical FOV (degrees)");
   cli.add_option("--gain-range", o.view.range, "Planner view: gain range (m)");
@@ -137,6 +144,10 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
                  "RRT: the collision sweep goes on this far past an edge's end (m)");
   cli.add_option("--plane-margin", o.view.plane_margin,
                  "Planner view: a voxel centre must lie this far inside each side plane (m)");
+}
+
+// The loop's map: fusion, resolution, ranges and the authors' quirks.
+void AddLoopMapOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--visits-reset", o.integrator.visits_reset,
                  "The loop's map: visits go back to 0 when a voxel sees its class again");
   cli.add_option("--interest-rb-swap", o.interest_rb_swap,
@@ -148,6 +159,10 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--carve-range", o.integrator.carve_range, "Free space carved up to (m)");
   app::AddChoice(cli, "--compat", o.compat, kCompatNames,
                  "none | seed-code (the authors' utilities and map)");
+}
+
+// The take-off turn, the sensor, the synthetic segmentation, sensing in flight, threads.
+void AddSensingOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--spin-steps", o.spin_steps, "Take-off: views turning on the spot");
   cli.add_option("--spin-levels", o.spin_levels,
                  "Take-off: turns at this many heights, from --spin-low up to the start's");
@@ -171,6 +186,10 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--yaw-rate", o.yaw_rate, "Turn rate along an edge (rad/s)");
   cli.add_option("--threads", o.threads,
                  "Threads for fusion and gain evaluation (results identical for any count)");
+}
+
+// --publish-map and what the published map records.
+void AddPublishOptions(CLI::App& cli, ExploreOptions& o) {
   cli.add_option("--publish-map", o.publish_map,
                  "Publish the loop's map as RUN/map, as segment, annotate and fuse with the "
                  "loop's options would (true|false)");
@@ -183,6 +202,17 @@ void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
                  "With --publish-map: the published map's fusion, loop | max | bayes (another "
                  "than the loop's fuses the same frames into a second map; the flight is the "
                  "loop's)");
+}
+
+}  // namespace
+
+void AddExploreOptions(CLI::App& cli, ExploreOptions& o) {
+  // In --help's order.
+  AddRunOptions(cli, o);
+  AddPlannerOptions(cli, o);
+  AddLoopMapOptions(cli, o);
+  AddSensingOptions(cli, o);
+  AddPublishOptions(cli, o);
 }
 
 map::IntegratorOptions ExploreOptions::PublishedIntegrator() const {
