@@ -44,6 +44,63 @@ std::string ShapeText(const cv::Mat& m) {
   return text.empty() ? "empty" : text;
 }
 
+// Each output pixel's best kTopK classes and their probabilities (softmax over the classes when
+// the scores are logits) from the model's C planes of `plane` scores; a non-finite score, or a
+// score outside 0..1 when they should be probabilities, is an error naming the model.
+std::vector<Ranked> RankScores(const float* s, int classes, size_t plane, bool logits,
+                               const std::string& file) {
+  std::vector<TopScores> top(plane);
+  for (int c = 0; c < classes; ++c) {
+    const float* channel = s + static_cast<size_t>(c) * plane;
+    for (size_t p = 0; p < plane; ++p) {
+      const float v = channel[p];
+      // Plain ifs: this loop runs classes × pixels times, messages are built only on failure.
+      if (!std::isfinite(v)) {
+        throw Error(file, "output", "non-finite score for class " + std::to_string(c));
+      }
+      if (!logits && !(v >= 0 && v <= 1.0001F)) {
+        throw Error(file, "output",
+                    "score " + std::to_string(v) + " is not a probability (use --output logits)");
+      }
+      top[p].Offer(c, v);
+    }
+  }
+  std::vector<double> exp_sum(plane, 0.0);
+  if (logits) {  // softmax over classes, shifted by the best score for range safety
+    for (int c = 0; c < classes; ++c) {
+      const float* channel = s + static_cast<size_t>(c) * plane;
+      for (size_t p = 0; p < plane; ++p) {
+        exp_sum[p] += std::exp(static_cast<double>(channel[p]) - top[p].score[0]);
+      }
+    }
+  }
+  std::vector<Ranked> ranked(plane);
+  for (size_t p = 0; p < plane; ++p) {
+    for (size_t k = 0; k < kTopK; ++k) {
+      ranked[p].cls[k] = top[p].cls[k];
+      const double v = top[p].score[k];
+      ranked[p].prob[k] = static_cast<float>(logits ? std::exp(v - top[p].score[0]) / exp_sum[p]
+                                                    : std::min(1.0, v));
+    }
+  }
+  return ranked;
+}
+
+// A width × height frame, each pixel taking the ranks of the nearest of out_w × out_h output
+// pixels (the one whose footprint holds the pixel's centre).
+FrameSegmentation Upsample(const std::vector<Ranked>& ranked, int out_w, int out_h, int width,
+                           int height) {
+  FrameSegmentation out = EmptyFrame(width, height, true);
+  for (int y = 0; y < height; ++y) {
+    const int sy = std::min(out_h - 1, (2 * y + 1) * out_h / (2 * height));
+    for (int x = 0; x < width; ++x) {
+      const int sx = std::min(out_w - 1, (2 * x + 1) * out_w / (2 * width));
+      SetPixel(out, x, y, ranked[static_cast<size_t>(sy) * out_w + sx]);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void OnnxOptions::Check() const {
@@ -128,52 +185,7 @@ FrameSegmentation OnnxSegmenter::Segment(const ImageU8& rgb) {
   const size_t plane = static_cast<size_t>(out_h) * out_w;
   const float* s = scores.ptr<float>();
   const bool logits = o.output == ScoreKind::kLogits;
-
-  std::vector<TopScores> top(plane);
-  for (int c = 0; c < classes; ++c) {
-    const float* channel = s + static_cast<size_t>(c) * plane;
-    for (size_t p = 0; p < plane; ++p) {
-      const float v = channel[p];
-      // Plain ifs: this loop runs classes × pixels times, messages are built only on failure.
-      if (!std::isfinite(v)) {
-        throw Error(file, "output", "non-finite score for class " + std::to_string(c));
-      }
-      if (!logits && !(v >= 0 && v <= 1.0001F)) {
-        throw Error(file, "output",
-                    "score " + std::to_string(v) + " is not a probability (use --output logits)");
-      }
-      top[p].Offer(c, v);
-    }
-  }
-  std::vector<double> exp_sum(plane, 0.0);
-  if (logits) {  // softmax over classes, shifted by the best score for range safety
-    for (int c = 0; c < classes; ++c) {
-      const float* channel = s + static_cast<size_t>(c) * plane;
-      for (size_t p = 0; p < plane; ++p) {
-        exp_sum[p] += std::exp(static_cast<double>(channel[p]) - top[p].score[0]);
-      }
-    }
-  }
-  std::vector<Ranked> ranked(plane);
-  for (size_t p = 0; p < plane; ++p) {
-    for (size_t k = 0; k < kTopK; ++k) {
-      ranked[p].cls[k] = top[p].cls[k];
-      const double v = top[p].score[k];
-      ranked[p].prob[k] = static_cast<float>(logits ? std::exp(v - top[p].score[0]) / exp_sum[p]
-                                                    : std::min(1.0, v));
-    }
-  }
-
-  FrameSegmentation out = EmptyFrame(rgb.width, rgb.height, true);
-  for (int y = 0; y < rgb.height; ++y) {
-    // Nearest output pixel: the one whose footprint holds this pixel's centre.
-    const int sy = std::min(out_h - 1, (2 * y + 1) * out_h / (2 * rgb.height));
-    for (int x = 0; x < rgb.width; ++x) {
-      const int sx = std::min(out_w - 1, (2 * x + 1) * out_w / (2 * rgb.width));
-      SetPixel(out, x, y, ranked[static_cast<size_t>(sy) * out_w + sx]);
-    }
-  }
-  return out;
+  return Upsample(RankScores(s, classes, plane, logits, file), out_w, out_h, rgb.width, rgb.height);
 }
 
 }  // namespace semexp::segmentation
