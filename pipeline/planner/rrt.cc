@@ -79,49 +79,83 @@ Plan Rrt::Grow(const View& root, const std::vector<View>& reseed,
   return Grow(root, reseed, one_by_one, params, rng);
 }
 
+namespace {
+
+// A growing plan's gains: nodes from `pending` on have none yet; Evaluate asks for theirs in one
+// batch, then sets their branch gains in node order (a parent comes first) and the best node.
+class PlanGains {
+ public:
+  PlanGains(const Rrt::GainBatch& gains, const UtilityParams& params)
+      : gains_(gains), params_(params) {}
+
+  void Evaluate(Plan& plan) {
+    if (pending_ == plan.nodes.size()) return;
+    views_.clear();
+    for (size_t i = pending_; i < plan.nodes.size(); ++i) views_.push_back(plan.nodes[i].view);
+    values_.assign(views_.size(), 0.0);
+    gains_(views_, values_);
+    for (size_t i = pending_; i < plan.nodes.size(); ++i) {
+      TreeNode& node = plan.nodes[i];
+      node.gain = values_[i - pending_];
+      node.branch_gain = plan.nodes[static_cast<size_t>(node.parent)].branch_gain +
+                         DiscountedGain(node.gain, node.path_length, params_);
+      if (node.branch_gain > best_gain_) {
+        best_gain_ = node.branch_gain;
+        plan.best = static_cast<int>(i);
+      }
+    }
+    pending_ = plan.nodes.size();
+  }
+  double best_gain() const { return best_gain_; }
+
+ private:
+  const Rrt::GainBatch& gains_;
+  const UtilityParams& params_;
+  double best_gain_ = 0;
+  size_t pending_ = 1;  // the root has no gain
+  std::vector<View> views_;
+  std::vector<double> values_;
+};
+
+void AddNode(Plan& plan, const View& view, int parent, bool reseeded) {
+  TreeNode node;
+  node.view = view;
+  node.parent = parent;
+  node.reseeded = reseeded;
+  const TreeNode& p = plan.nodes[static_cast<size_t>(parent)];
+  node.path_length = p.path_length + (view.position_W - p.view.position_W).norm();
+  plan.nodes.push_back(node);
+}
+
+// The node nearest to `sample` (ties: the earlier) and its squared distance.
+int NearestNode(const Plan& plan, const Eigen::Vector3d& sample, double* d2_out) {
+  int nearest = 0;
+  double nearest_d2 = 1e300;
+  for (size_t i = 0; i < plan.nodes.size(); ++i) {
+    const double d2 = (plan.nodes[i].view.position_W - sample).squaredNorm();
+    if (d2 < nearest_d2) {
+      nearest_d2 = d2;
+      nearest = static_cast<int>(i);
+    }
+  }
+  *d2_out = nearest_d2;
+  return nearest;
+}
+
+}  // namespace
+
 Plan Rrt::Grow(const View& root, const std::vector<View>& reseed, const GainBatch& gains,
                const UtilityParams& params, std::mt19937_64& rng) const {
   Plan plan;
   plan.nodes.push_back({root, -1, 0, 0, 0, false});
   const Eigen::Vector3d vehicle = root.position_W;
-  double best_gain = 0;
-  size_t pending = 1;  // nodes[pending..] have no gain yet
-  std::vector<View> views;
-  std::vector<double> values;
-  // Gains of the pending nodes, then their branch gains in node order (a parent comes first).
-  auto evaluate = [&] {
-    if (pending == plan.nodes.size()) return;
-    views.clear();
-    for (size_t i = pending; i < plan.nodes.size(); ++i) views.push_back(plan.nodes[i].view);
-    values.assign(views.size(), 0.0);
-    gains(views, values);
-    for (size_t i = pending; i < plan.nodes.size(); ++i) {
-      TreeNode& node = plan.nodes[i];
-      node.gain = values[i - pending];
-      node.branch_gain = plan.nodes[static_cast<size_t>(node.parent)].branch_gain +
-                         DiscountedGain(node.gain, node.path_length, params);
-      if (node.branch_gain > best_gain) {
-        best_gain = node.branch_gain;
-        plan.best = static_cast<int>(i);
-      }
-    }
-    pending = plan.nodes.size();
-  };
-  auto add = [&](const View& view, int parent, bool reseeded) {
-    TreeNode node;
-    node.view = view;
-    node.parent = parent;
-    node.reseeded = reseeded;
-    const TreeNode& p = plan.nodes[static_cast<size_t>(parent)];
-    node.path_length = p.path_length + (view.position_W - p.view.position_W).norm();
-    plan.nodes.push_back(node);
-  };
+  PlanGains plan_gains(gains, params);
   // The rest of the previous best branch, while it is still collision-free.
   int parent = 0;
   for (const View& view : reseed) {
     const Eigen::Vector3d& from = plan.nodes[static_cast<size_t>(parent)].view.position_W;
     if (!EdgeFree(from, view.position_W, vehicle)) break;
-    add(view, parent, true);
+    AddNode(plan, view, parent, true);
     parent = static_cast<int>(plan.nodes.size()) - 1;
   }
 
@@ -129,8 +163,8 @@ Plan Rrt::Grow(const View& root, const std::vector<View>& reseed, const GainBatc
   while (true) {
     const int grown = static_cast<int>(plan.nodes.size()) - 1;
     if (grown >= options_.min_nodes) {
-      evaluate();  // the stopping rule needs every gain so far
-      if (best_gain > 0) break;
+      plan_gains.Evaluate(plan);  // the stopping rule needs every gain so far
+      if (plan_gains.best_gain() > 0) break;
     }
     if (grown >= options_.max_nodes) break;
     if (plan.samples >= options_.max_samples) break;
@@ -139,24 +173,17 @@ Plan Rrt::Grow(const View& root, const std::vector<View>& reseed, const GainBatc
                                  bounds_W_.min.y() + Uniform01(rng) * size.y(),
                                  bounds_W_.min.z() + Uniform01(rng) * size.z());
     const double yaw = (2 * Uniform01(rng) - 1) * std::numbers::pi;
-    int nearest = 0;
-    double nearest_d2 = 1e300;
-    for (size_t i = 0; i < plan.nodes.size(); ++i) {
-      const double d2 = (plan.nodes[i].view.position_W - sample).squaredNorm();
-      if (d2 < nearest_d2) {
-        nearest_d2 = d2;
-        nearest = static_cast<int>(i);
-      }
-    }
+    double nearest_d2 = 0;
+    const int nearest = NearestNode(plan, sample, &nearest_d2);
     const Eigen::Vector3d& from = plan.nodes[static_cast<size_t>(nearest)].view.position_W;
     Eigen::Vector3d to = sample;
     const double d = std::sqrt(nearest_d2);
     if (d > options_.extension_range) to = from + (sample - from) * (options_.extension_range / d);
     if (d < 1e-9 || !EdgeFree(from, to, vehicle)) continue;
-    add({to, yaw}, nearest, false);
+    AddNode(plan, {to, yaw}, nearest, false);
   }
-  evaluate();  // nodes grown before a limit stopped the loop
-  plan.found = best_gain > 0;
+  plan_gains.Evaluate(plan);  // nodes grown before a limit stopped the loop
+  plan.found = plan_gains.best_gain() > 0;
   for (int i = plan.best; i >= 0; i = plan.nodes[static_cast<size_t>(i)].parent) {
     plan.branch.insert(plan.branch.begin(), i);
   }
