@@ -43,17 +43,12 @@ ObjectMetricsRow ObjectMetricsFrom(const Statement& q, int first) {
 
 }  // namespace
 
-void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tables) {
-  Transaction tx(db);
-  db.Exec(
-      "DELETE FROM object_metrics; DELETE FROM class_metrics; DELETE FROM iteration_metrics;"
-      " DELETE FROM objects; DELETE FROM calibration_bins; DELETE FROM sufficiency_grid;");
-  auto object = db.Prepare(
-      "INSERT INTO objects (id, name, class_id, class_name, surface_voxels, stage_run_id)"
-      " VALUES (?,?,?,?,?,?)");
-  for (const ObjectRow& o : tables.objects) {
-    object.Run(o.id, o.name, o.class_id, o.class_name, o.surface_voxels, stage_run_id);
-  }
+namespace {
+
+// iteration_metrics rows, each followed by its iteration's class_metrics and object_metrics rows
+// (in the order given); rows of an iteration without its iteration_metrics row last, where the
+// foreign key refuses them.
+void InsertIterations(Database& db, int64_t stage_run_id, const MetricsTables& tables) {
   auto it = db.Prepare(
       "INSERT INTO iteration_metrics (iteration, coverage_bounds, coverage_observable, free,"
       " occupied_unlabelled, occupied_low_conf, occupied_high_conf, unknown, label_accuracy,"
@@ -64,26 +59,27 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
   auto ob = db.Prepare(
       "INSERT INTO object_metrics (iteration, object_id, surface_voxels, occupied_with_class,"
       " detected, sufficiently_labelled, stage_run_id) VALUES (?,?,?,?,?,?,?)");
-  // Rows of each iteration, in the order given.
   std::map<int, std::vector<const ClassMetricsRow*>> classes;
   for (const ClassMetricsRow& c : tables.classes) classes[c.iteration].push_back(&c);
   std::map<int, std::vector<const ObjectMetricsRow*>> objects;
   for (const ObjectMetricsRow& o : tables.object_rows) objects[o.iteration].push_back(&o);
+  auto insert_rows = [&](int iteration) {
+    for (const ClassMetricsRow* c : classes[iteration]) {
+      cl.Run(c->iteration, c->class_id, c->occupied_voxels, c->iou, stage_run_id);
+    }
+    for (const ObjectMetricsRow* o : objects[iteration]) {
+      ob.Run(o->iteration, o->object_id, o->surface_voxels, o->occupied_with_class,
+             o->detected ? 1 : 0, o->sufficiently_labelled ? 1 : 0, stage_run_id);
+    }
+  };
   for (const IterationMetricsRow& r : tables.iterations) {
     it.Run(r.iteration, r.coverage_bounds, r.coverage_observable, r.free, r.occupied_unlabelled,
            r.occupied_low_conf, r.occupied_high_conf, r.unknown, r.label_accuracy, r.coverage_box,
            r.ece, stage_run_id);
-    for (const ClassMetricsRow* c : classes[r.iteration]) {
-      cl.Run(c->iteration, c->class_id, c->occupied_voxels, c->iou, stage_run_id);
-    }
-    for (const ObjectMetricsRow* o : objects[r.iteration]) {
-      ob.Run(o->iteration, o->object_id, o->surface_voxels, o->occupied_with_class,
-             o->detected ? 1 : 0, o->sufficiently_labelled ? 1 : 0, stage_run_id);
-    }
+    insert_rows(r.iteration);
     classes.erase(r.iteration);
     objects.erase(r.iteration);
   }
-  // Rows of an iteration without its iteration_metrics row: the foreign key refuses them.
   for (const auto& [iteration, rows] : classes) {
     for (const ClassMetricsRow* c : rows) {
       cl.Run(c->iteration, c->class_id, c->occupied_voxels, c->iou, stage_run_id);
@@ -95,6 +91,10 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
              o->detected ? 1 : 0, o->sufficiently_labelled ? 1 : 0, stage_run_id);
     }
   }
+}
+
+// The final map's calibration bins and sufficiency grid.
+void InsertFinal(Database& db, int64_t stage_run_id, const MetricsTables& tables) {
   auto bin = db.Prepare(
       "INSERT INTO calibration_bins (bin, voxels, confidence_sum, correct, stage_run_id)"
       " VALUES (?,?,?,?,?)");
@@ -107,6 +107,23 @@ void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tab
   for (const SufficiencyRow& c : tables.sufficiency) {
     cell.Run(c.confidence_threshold, c.visits_threshold, c.sufficiently_labelled, stage_run_id);
   }
+}
+
+}  // namespace
+
+void ReplaceMetrics(Database& db, int64_t stage_run_id, const MetricsTables& tables) {
+  Transaction tx(db);
+  db.Exec(
+      "DELETE FROM object_metrics; DELETE FROM class_metrics; DELETE FROM iteration_metrics;"
+      " DELETE FROM objects; DELETE FROM calibration_bins; DELETE FROM sufficiency_grid;");
+  auto object = db.Prepare(
+      "INSERT INTO objects (id, name, class_id, class_name, surface_voxels, stage_run_id)"
+      " VALUES (?,?,?,?,?,?)");
+  for (const ObjectRow& o : tables.objects) {
+    object.Run(o.id, o.name, o.class_id, o.class_name, o.surface_voxels, stage_run_id);
+  }
+  InsertIterations(db, stage_run_id, tables);
+  InsertFinal(db, stage_run_id, tables);
   tx.Commit();
 }
 

@@ -198,20 +198,14 @@ void Renderer::SetScene(const TriangleSoup& soup) {
   s.vertex_count = static_cast<GLsizei>(n);
 }
 
-RenderedView Renderer::Render(const PinholeCamera& camera, const Transform& T_W_C,
-                              double near_clip, double far_clip) {
-  Impl& s = *impl_;
-  Require(camera.width == s.width && camera.height == s.height, "renderer", "camera",
-          "camera size differs from the renderer's");
-  Require(near_clip > 0 && far_clip > near_clip, "renderer", "clip", "expected 0 < near < far");
-  s.MakeCurrent();
-  glBindFramebuffer(GL_FRAMEBUFFER, s.fbo);
-  glViewport(0, 0, s.width, s.height);
+namespace {
 
-  // Image row v lands in framebuffer row v (read back bottom-up = top-down image) and pixel
-  // (u, v) samples the ray through its centre: x_ndc = 2 (u + 0.5) / W − 1 with u = fx x/z + cx.
-  const double W = s.width;
-  const double H = s.height;
+// The pinhole camera as a GL projection. Image row v lands in framebuffer row v (read back
+// bottom-up = top-down image) and pixel (u, v) samples the ray through its centre:
+// x_ndc = 2 (u + 0.5) / W − 1 with u = fx x/z + cx.
+Eigen::Matrix4d Projection(const PinholeCamera& camera, double near_clip, double far_clip) {
+  const double W = camera.width;
+  const double H = camera.height;
   Eigen::Matrix4d projection = Eigen::Matrix4d::Zero();
   projection(0, 0) = 2.0 * camera.fx / W;
   projection(0, 2) = (2.0 * camera.cx + 1.0) / W - 1.0;
@@ -220,6 +214,48 @@ RenderedView Renderer::Render(const PinholeCamera& camera, const Transform& T_W_
   projection(2, 2) = (far_clip + near_clip) / (far_clip - near_clip);
   projection(2, 3) = -2.0 * far_clip * near_clip / (far_clip - near_clip);
   projection(3, 2) = 1.0;
+  return projection;
+}
+
+// The three attachments read back: colour without alpha, depth, and the ids split into label
+// and instance.
+RenderedView ReadBack(int width, int height) {
+  RenderedView out;
+  ImageU8 rgba(width, height, 4);
+  out.depth = ImageF32(width, height);
+  Image<uint32_t> ids(width, height);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, width, height, GL_RED, GL_FLOAT, out.depth.data.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT2);
+  glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, ids.data.data());
+  if (glGetError() != GL_NO_ERROR) throw Error("renderer", "readback", "GL error");
+
+  out.rgb = ImageU8(width, height, 3);
+  out.labels = ImageU16(width, height);
+  out.instances = ImageU16(width, height);
+  for (size_t i = 0; i < ids.data.size(); ++i) {
+    for (size_t c = 0; c < 3; ++c) out.rgb.data[i * 3 + c] = rgba.data[i * 4 + c];
+    out.labels.data[i] = static_cast<uint16_t>(ids.data[i] >> 16);
+    out.instances.data[i] = static_cast<uint16_t>(ids.data[i] & 0xFFFFU);
+  }
+  return out;
+}
+
+}  // namespace
+
+RenderedView Renderer::Render(const PinholeCamera& camera, const Transform& T_W_C, double near_clip,
+                              double far_clip) {
+  Impl& s = *impl_;
+  Require(camera.width == s.width && camera.height == s.height, "renderer", "camera",
+          "camera size differs from the renderer's");
+  Require(near_clip > 0 && far_clip > near_clip, "renderer", "clip", "expected 0 < near < far");
+  s.MakeCurrent();
+  glBindFramebuffer(GL_FRAMEBUFFER, s.fbo);
+  glViewport(0, 0, s.width, s.height);
+  const Eigen::Matrix4d projection = Projection(camera, near_clip, far_clip);
   const Eigen::Matrix4d T_C_W = T_W_C.inverse().matrix();
 
   const std::array<float, 4> background = {0.0F, 0.0F, 0.0F, 1.0F};
@@ -239,29 +275,7 @@ RenderedView Renderer::Render(const PinholeCamera& camera, const Transform& T_W_
   glBindVertexArray(s.vao);
   if (s.vertex_count > 0) glDrawArrays(GL_TRIANGLES, 0, s.vertex_count);
   glFinish();
-
-  RenderedView out;
-  ImageU8 rgba(s.width, s.height, 4);
-  out.depth = ImageF32(s.width, s.height);
-  Image<uint32_t> ids(s.width, s.height);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data.data());
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, s.width, s.height, GL_RED, GL_FLOAT, out.depth.data.data());
-  glReadBuffer(GL_COLOR_ATTACHMENT2);
-  glReadPixels(0, 0, s.width, s.height, GL_RED_INTEGER, GL_UNSIGNED_INT, ids.data.data());
-  if (glGetError() != GL_NO_ERROR) throw Error("renderer", "readback", "GL error");
-
-  out.rgb = ImageU8(s.width, s.height, 3);
-  out.labels = ImageU16(s.width, s.height);
-  out.instances = ImageU16(s.width, s.height);
-  for (size_t i = 0; i < ids.data.size(); ++i) {
-    for (size_t c = 0; c < 3; ++c) out.rgb.data[i * 3 + c] = rgba.data[i * 4 + c];
-    out.labels.data[i] = static_cast<uint16_t>(ids.data[i] >> 16);
-    out.instances.data[i] = static_cast<uint16_t>(ids.data[i] & 0xFFFFU);
-  }
-  return out;
+  return ReadBack(s.width, s.height);
 }
 
 ImageU8 OnWhite(const RenderedView& view) {

@@ -25,7 +25,10 @@ std::string Percent(int64_t part, int64_t whole) {
 
 std::string RunsText(const std::vector<int64_t>& runs) {
   std::string text;
-  for (int64_t r : runs) text += (text.empty() ? "" : ",") + std::to_string(r);
+  for (int64_t r : runs) {
+    if (!text.empty()) text += ',';
+    text += std::to_string(r);
+  }
   return text;
 }
 
@@ -45,16 +48,9 @@ std::vector<std::pair<int, ClassFlips>> RankedClasses(const FlipSummary& s) {
   return classes;
 }
 
-std::string TableText(const RunHistory& h, const FlipReport& r, const std::string& filter) {
-  const FlipSummary& s = r.summary;
+// The top voxels by flips, one row each.
+std::string TopVoxelsTable(const RunHistory& h, const FlipReport& r) {
   using A = Table::Align;
-  std::string text = std::to_string(s.voxels) + " voxels" + filter + ", " +
-                     std::to_string(s.updates) + " updates; " + std::to_string(s.flipped_voxels) +
-                     " voxels flipped (" + Percent(s.flipped_voxels, s.voxels) + "), " +
-                     std::to_string(s.flips) + " flips in all\n";
-  if (r.top.empty()) return text + "no voxel's fused class ever changed\n";
-
-  text += "\nvoxels by flips (top " + std::to_string(r.top.size()) + ")\n";
   Table voxels({{"rank", A::kRight},
                 {"key_x", A::kRight},
                 {"key_y", A::kRight},
@@ -76,15 +72,18 @@ std::string TableText(const RunHistory& h, const FlipReport& r, const std::strin
                    h.ClassName(v.first_class), h.ClassName(v.last_class),
                    h.FusionOf(v.stage_run_id)});
   }
-  text += voxels.Text();
+  return voxels.Text();
+}
 
-  text += "\nflips per class (from: the fused class before a flip, to: after)\n";
+// Flips per class, then the most frequent (from, to) pairs.
+std::string ClassTables(const RunHistory& h, const FlipSummary& s) {
+  using A = Table::Align;
+  std::string text = "\nflips per class (from: the fused class before a flip, to: after)\n";
   Table classes({{"class", A::kLeft}, {"from", A::kRight}, {"to", A::kRight}});
   for (const auto& [id, f] : RankedClasses(s)) {
     classes.AddRow({h.ClassName(id), std::to_string(f.from), std::to_string(f.to)});
   }
   text += classes.Text();
-
   const auto pairs = RankedPairs(s);
   text += "\nmost frequent flips (top " + std::to_string(std::min(kTopPairs, pairs.size())) +
           " of " + std::to_string(pairs.size()) + ")\n";
@@ -93,9 +92,12 @@ std::string TableText(const RunHistory& h, const FlipReport& r, const std::strin
     top_pairs.AddRow({h.ClassName(pairs[i].first.first), h.ClassName(pairs[i].first.second),
                       std::to_string(pairs[i].second)});
   }
-  text += top_pairs.Text();
+  return text + top_pairs.Text();
+}
 
-  text += "\nper fusion mode (the fuse run's --fusion)\n";
+// Voxels, updates and flips per fusion mode of the fuse runs.
+std::string ModesTable(const FlipSummary& s) {
+  using A = Table::Align;
   Table modes({{"fusion", A::kLeft},
                {"fuse_runs", A::kLeft},
                {"voxels", A::kRight},
@@ -109,7 +111,21 @@ std::string TableText(const RunHistory& h, const FlipReport& r, const std::strin
                   std::to_string(m.flips),
                   m.voxels == 0 ? "-" : FixedText(static_cast<double>(m.flips) / m.voxels, 4)});
   }
-  return text + modes.Text();
+  return modes.Text();
+}
+
+std::string TableText(const RunHistory& h, const FlipReport& r, const std::string& filter) {
+  const FlipSummary& s = r.summary;
+  std::string text = std::to_string(s.voxels) + " voxels" + filter + ", " +
+                     std::to_string(s.updates) + " updates; " + std::to_string(s.flipped_voxels) +
+                     " voxels flipped (" + Percent(s.flipped_voxels, s.voxels) + "), " +
+                     std::to_string(s.flips) + " flips in all\n";
+  if (r.top.empty()) return text + "no voxel's fused class ever changed\n";
+  text += "\nvoxels by flips (top " + std::to_string(r.top.size()) + ")\n";
+  text += TopVoxelsTable(h, r);
+  text += ClassTables(h, s);
+  text += "\nper fusion mode (the fuse run's --fusion)\n";
+  return text + ModesTable(s);
 }
 
 std::string CsvText(const RunHistory& h, const FlipReport& r) {
