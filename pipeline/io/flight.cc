@@ -192,7 +192,8 @@ Flight ReadFlight(const fs::path& dir) {
   Flight flight;
   flight.dir = dir;
   const std::string yaml_file = (dir / "flight.yaml").string();
-  const YAML::Node root = LoadFlightYaml(dir);
+  YAML::Node root =
+      LoadFlightYaml(dir);  // not const: a missing key reads as undefined, not invalid
   const auto format = YamlField<std::string>(root["format"], yaml_file, "format");
   Require(format == kFormat, yaml_file, "format",
           std::string("expected '") + kFormat + "', got '" + format + "'");

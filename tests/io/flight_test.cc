@@ -151,6 +151,10 @@ TEST(Flight, BadFlightYamlNamesTheField) {
             std::string::npos);
   WriteText(flight / "flight.yaml", "format: semexp-flight/1\ncamera: {width: 8\n");
   EXPECT_NE(ErrorOf([&] { ReadFlight(flight); }).find("YAML parse error"), std::string::npos);
+  WriteText(flight / "flight.yaml", "format: semexp-flight/1\nlabel_set: ade20k150\n");
+  EXPECT_NE(
+      ErrorOf([&] { ReadFlight(flight); }).find("flight.yaml: camera: missing or not a mapping"),
+      std::string::npos);
 }
 
 TEST(Flight, ListingsMustMatchAndNameExistingFiles) {
