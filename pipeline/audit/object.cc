@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -25,16 +26,14 @@ struct Tally {
   std::unordered_map<std::string, FrameCounts> frames;
 };
 
-// The classes of the other objects that share surface voxel `i` (not selected, not of `own`).
-std::set<int> NeighbourClasses(const metrics::GroundTruth& truth, uint64_t i,
-                               const std::vector<bool>& selected, const world::World& world,
-                               int own) {
+// The classes of the other objects on a surface voxel (`surface`: its objects), not selected and
+// not of `own`.
+std::set<int> NeighbourClasses(std::span<const uint32_t> surface, const std::vector<bool>& selected,
+                               const world::World& world, int own) {
   std::set<int> neighbours;
-  const uint32_t* begin = truth.surface_objects.data() + truth.surface_begin[i];
-  const uint32_t* end = truth.surface_objects.data() + truth.surface_begin[i + 1];
-  for (const uint32_t* o = begin; o != end; ++o) {
-    if (!selected[*o] && world.objects[*o].class_id != own) {
-      neighbours.insert(world.objects[*o].class_id);
+  for (const uint32_t o : surface) {
+    if (!selected[o] && world.objects[o].class_id != own) {
+      neighbours.insert(world.objects[o].class_id);
     }
   }
   return neighbours;
@@ -131,15 +130,17 @@ ObjectReport BuildObjectReport(const RunHistory& history, const world::World& wo
   db::KeyUpdates key_updates(history.db());
   std::vector<db::KeyUpdateRow> rows;
   for (uint64_t i = 0; i < truth.grid.size(); ++i) {
-    const uint32_t* begin = truth.surface_objects.data() + truth.surface_begin[i];
-    const uint32_t* end = truth.surface_objects.data() + truth.surface_begin[i + 1];
-    if (std::none_of(begin, end, [&](uint32_t o) { return selected[o]; })) continue;
+    const std::span<const uint32_t> surface(truth.surface_objects.data() + truth.surface_begin[i],
+                                            truth.surface_begin[i + 1] - truth.surface_begin[i]);
+    if (std::none_of(surface.begin(), surface.end(), [&](uint32_t o) { return selected[o]; })) {
+      continue;
+    }
     ++report.surface_voxels;
     key_updates.Read(
         {static_cast<int>(truth.grid.Key(i, 0)), static_cast<int>(truth.grid.Key(i, 1)),
          static_cast<int>(truth.grid.Key(i, 2))},
         rows);
-    TallyVoxel(rows, own, NeighbourClasses(truth, i, selected, world, own), thresholds, report,
+    TallyVoxel(rows, own, NeighbourClasses(surface, selected, world, own), thresholds, report,
                tally);
   }
   SortClasses(tally, own, report);

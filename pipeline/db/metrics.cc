@@ -59,37 +59,31 @@ void InsertIterations(Database& db, int64_t stage_run_id, const MetricsTables& t
   auto ob = db.Prepare(
       "INSERT INTO object_metrics (iteration, object_id, surface_voxels, occupied_with_class,"
       " detected, sufficiently_labelled, stage_run_id) VALUES (?,?,?,?,?,?,?)");
+  auto insert_class = [&](const ClassMetricsRow& c) {
+    cl.Run(c.iteration, c.class_id, c.occupied_voxels, c.iou, stage_run_id);
+  };
+  auto insert_object = [&](const ObjectMetricsRow& o) {
+    ob.Run(o.iteration, o.object_id, o.surface_voxels, o.occupied_with_class, o.detected ? 1 : 0,
+           o.sufficiently_labelled ? 1 : 0, stage_run_id);
+  };
   std::map<int, std::vector<const ClassMetricsRow*>> classes;
   for (const ClassMetricsRow& c : tables.classes) classes[c.iteration].push_back(&c);
   std::map<int, std::vector<const ObjectMetricsRow*>> objects;
   for (const ObjectMetricsRow& o : tables.object_rows) objects[o.iteration].push_back(&o);
-  auto insert_rows = [&](int iteration) {
-    for (const ClassMetricsRow* c : classes[iteration]) {
-      cl.Run(c->iteration, c->class_id, c->occupied_voxels, c->iou, stage_run_id);
-    }
-    for (const ObjectMetricsRow* o : objects[iteration]) {
-      ob.Run(o->iteration, o->object_id, o->surface_voxels, o->occupied_with_class,
-             o->detected ? 1 : 0, o->sufficiently_labelled ? 1 : 0, stage_run_id);
-    }
-  };
   for (const IterationMetricsRow& r : tables.iterations) {
     it.Run(r.iteration, r.coverage_bounds, r.coverage_observable, r.free, r.occupied_unlabelled,
            r.occupied_low_conf, r.occupied_high_conf, r.unknown, r.label_accuracy, r.coverage_box,
            r.ece, stage_run_id);
-    insert_rows(r.iteration);
+    for (const ClassMetricsRow* c : classes[r.iteration]) insert_class(*c);
+    for (const ObjectMetricsRow* o : objects[r.iteration]) insert_object(*o);
     classes.erase(r.iteration);
     objects.erase(r.iteration);
   }
   for (const auto& [iteration, rows] : classes) {
-    for (const ClassMetricsRow* c : rows) {
-      cl.Run(c->iteration, c->class_id, c->occupied_voxels, c->iou, stage_run_id);
-    }
+    for (const ClassMetricsRow* c : rows) insert_class(*c);
   }
   for (const auto& [iteration, rows] : objects) {
-    for (const ObjectMetricsRow* o : rows) {
-      ob.Run(o->iteration, o->object_id, o->surface_voxels, o->occupied_with_class,
-             o->detected ? 1 : 0, o->sufficiently_labelled ? 1 : 0, stage_run_id);
-    }
+    for (const ObjectMetricsRow* o : rows) insert_object(*o);
   }
 }
 
